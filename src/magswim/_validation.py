@@ -1,0 +1,68 @@
+"""Small input checks used at the API boundary; each raises :class:`ParameterError`."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from magswim.errors import ParameterError
+
+
+def finite(name: str, value: object) -> float:
+    """Return ``value`` as a float, raising if it is not a finite real number."""
+    try:
+        v = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "a finite real number") from None
+    if not math.isfinite(v):
+        raise ParameterError(name, value, "a finite real number")
+    return v
+
+
+def positive(name: str, value: object) -> float:
+    """Return ``value`` as a float, raising unless it is finite and > 0."""
+    v = finite(name, value)
+    if v <= 0:
+        raise ParameterError(name, value, "> 0")
+    return v
+
+
+def nonnegative(name: str, value: object) -> float:
+    """Return ``value`` as a float, raising unless it is finite and >= 0."""
+    v = finite(name, value)
+    if v < 0:
+        raise ParameterError(name, value, ">= 0")
+    return v
+
+
+def in_range(name: str, value: object, low: float, high: float, *, closed: bool = True) -> float:
+    """Return ``value`` as a float, raising unless ``low <= value <= high`` (or strict)."""
+    v = finite(name, value)
+    ok = low <= v <= high if closed else low < v < high
+    if not ok:
+        br = ("[", "]") if closed else ("(", ")")
+        raise ParameterError(name, value, f"in {br[0]}{low:g}, {high:g}{br[1]}")
+    return v
+
+
+def finite_array(name: str, value: object, *, positive_only: bool = False) -> np.ndarray:
+    """Return ``value`` as a float array, raising on NaN/inf (and on values <= 0 if asked)."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "an array of finite real numbers") from None
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(name, value, "an array of finite real numbers")
+    if positive_only and np.any(arr <= 0):
+        raise ParameterError(name, value, "all > 0")
+    return arr
+
+
+def sequence(name: str, value: Sequence[object] | np.ndarray, length: int) -> np.ndarray:
+    """Return a 1-D float array of exactly ``length`` finite entries."""
+    arr = finite_array(name, value)
+    if arr.ndim != 1 or arr.shape[0] != length:
+        raise ParameterError(name, value, f"a sequence of {length} finite numbers")
+    return arr

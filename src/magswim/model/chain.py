@@ -1,0 +1,204 @@
+"""The swimmer model: a :class:`~magswim.parameters.Swimmer` in a field, with its joint laws.
+
+:class:`ChainModel` binds parameters to the unitless core of :mod:`magswim.model.equations` and
+gives the right-hand side ``qdot = f(t, q)`` of eq. (3), vectorised over a batch of states. With
+:meth:`ChainModel.dimensionless` the parameters themselves may be arrays (a batch of parameter
+points), which is what sweeps and the periodic solver use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from magswim import _validation as check
+from magswim.errors import ParameterError
+from magswim.model import equations as eq
+from magswim.model.joints import JointLaw, LinearSpring
+from magswim.parameters.field import Field, OscillatingField
+from magswim.parameters.swimmer import Swimmer
+
+
+class _BatchOscillatingField:
+    """``B = b_x (1, eps sin(omega t))`` with array-valued ``eps`` and ``omega`` (dimensionless)."""
+
+    def __init__(self, eps: np.ndarray, omega: np.ndarray) -> None:
+        self.eps = eps
+        self.omega = omega
+
+    def B(self, t: np.ndarray | float) -> np.ndarray:  # noqa: N802
+        by = self.eps * np.sin(self.omega * np.asarray(t, dtype=float))
+        return np.stack([np.ones_like(by), by], axis=-1)
+
+    @property
+    def period(self) -> np.ndarray | float:
+        p = 2 * np.pi / self.omega
+        return float(p) if np.ndim(p) == 0 else p
+
+
+class ChainModel:
+    """Equations of motion ``R(q) qdot = F(q, t)`` of an N-link swimmer (paper, eqs. 1-3).
+
+    Parameters
+    ----------
+    swimmer
+        Physical parameters (SI units, or any consistent set).
+    field
+        The applied field; defaults to the paper's :class:`OscillatingField` with ``b_x = 1,
+        eps = 0.4, omega = 1``.
+    joints
+        One :class:`~magswim.model.joints.JointLaw` per joint; defaults to linear springs
+        ``tau = -k_j phi_j`` with the swimmer's stiffnesses.
+    """
+
+    def __init__(
+        self,
+        swimmer: Swimmer,
+        field: Field | None = None,
+        joints: Sequence[JointLaw] | None = None,
+    ) -> None:
+        if not isinstance(swimmer, Swimmer):
+            raise ParameterError("swimmer", swimmer, "a magswim.Swimmer")
+        self.swimmer = swimmer
+        self.field: Field = OscillatingField() if field is None else field
+        if not hasattr(self.field, "B"):
+            raise ParameterError("field", field, "a field object with a B(t) method")
+        n = swimmer.n_links
+        if joints is None:
+            joints = tuple(LinearSpring(k) for k in swimmer.stiffnesses)
+        joints = tuple(joints)
+        if len(joints) != n - 1 or not all(isinstance(j, JointLaw) for j in joints):
+            raise ParameterError("joints", joints, f"a sequence of {n - 1} joint laws")
+        self.joints = joints
+        self.n_links = n
+        self.n_coords = eq.n_coordinates(n)
+        self.lengths = np.asarray(swimmer.lengths)
+        self.magnetizations = np.asarray(swimmer.magnetizations)
+        self.c_t = np.asarray(swimmer.c_t)
+        self.c_n = np.asarray(swimmer.c_n)
+        self._linear_k: np.ndarray | None = (
+            np.array([j.k for j in joints])
+            if all(isinstance(j, LinearSpring) for j in joints)
+            else None
+        )
+        self.batch_shape: tuple[int, ...] = ()
+
+    # ------------------------------------------------------------------ batched construction
+    @classmethod
+    def dimensionless(
+        cls,
+        alpha: np.ndarray | float,
+        beta: np.ndarray | float,
+        eps: np.ndarray | float,
+        omega: np.ndarray | float,
+        *,
+        drag_ratio: float = 2.0,
+    ) -> ChainModel:
+        """Two-link model in magswim's dimensionless units (``l = t_m = b_x = h2 = 1``).
+
+        ``alpha, beta, eps, omega`` (omega in units of ``1/t_m``) may be arrays; they broadcast to
+        the model's ``batch_shape`` and a state array must then have shape
+        ``batch_shape + (4,)``.
+        """
+        alpha = check.finite_array("alpha", alpha)
+        beta = check.finite_array("beta", beta)
+        eps = check.finite_array("eps", eps)
+        omega = check.finite_array("omega", omega, positive_only=True)
+        if np.any(eps < 0):
+            raise ParameterError("eps", eps, ">= 0")
+        alpha, beta, eps, omega = np.broadcast_arrays(alpha, beta, eps, omega)
+        shape = alpha.shape
+        first = Swimmer.from_dimensionless(
+            float(alpha.flat[0]), float(beta.flat[0]), drag_ratio=drag_ratio
+        )
+        model = cls(first, OscillatingField(1.0, float(eps.flat[0]), float(omega.flat[0])))
+        if shape != ():
+            model.batch_shape = shape
+            model.lengths = np.ones(shape + (2,))
+            model.magnetizations = np.stack([beta, np.ones(shape)], axis=-1)
+            model.c_t = np.full(shape, 0.75)
+            model.c_n = np.full(shape, 0.75 * drag_ratio)
+            model._linear_k = (alpha / 16.0)[..., None]
+            model.field = _BatchOscillatingField(eps, omega)  # type: ignore[assignment]
+            model.joints = ()
+        model.dimensionless_parameters = dict(alpha=alpha, beta=beta, eps=eps, omega=omega)
+        return model
+
+    # ------------------------------------------------------------------ equations of motion
+    def joint_torques(self, q: np.ndarray) -> np.ndarray:
+        """Joint torques ``tau_j(phi_j)`` [N m], shape ``(..., N-1)``."""
+        phi = np.asarray(q, dtype=float)[..., 3:]
+        if self._linear_k is not None:
+            return -self._linear_k * phi
+        return np.stack([j.torque(phi[..., i]) for i, j in enumerate(self.joints)], axis=-1)
+
+    def B(self, t: np.ndarray | float) -> np.ndarray:  # noqa: N802
+        """The field at time(s) ``t``, shape ``np.shape(t) + (2,)``."""
+        return self.field.B(t)
+
+    def resistance(self, q: np.ndarray) -> np.ndarray:
+        """Resistance matrix ``R(q)``, shape ``(..., N+2, N+2)``."""
+        return eq.resistance_matrix(q, self.lengths, self.c_t, self.c_n)
+
+    def forces(self, t: np.ndarray | float, q: np.ndarray) -> np.ndarray:
+        """Generalised forces ``F(q, t)``, shape ``(..., N+2)``."""
+        return eq.generalized_forces(q, self.B(t), self.magnetizations, self.joint_torques(q))
+
+    def rhs(self, t: np.ndarray | float, q: np.ndarray) -> np.ndarray:
+        """``qdot`` at time(s) ``t`` and state(s) ``q`` (shape ``(..., N+2)``), eq. (3)."""
+        q = np.asarray(q, dtype=float)
+        if q.shape[-1] != self.n_coords:
+            raise ParameterError("q", q.shape, f"an array whose last axis has {self.n_coords}")
+        return eq.velocities(
+            q,
+            self.B(t),
+            self.lengths,
+            self.magnetizations,
+            self.c_t,
+            self.c_n,
+            self.joint_torques(q),
+        )
+
+    def ode(self, t: float, y: np.ndarray) -> np.ndarray:
+        """``rhs`` in SciPy's layout: ``y`` of shape ``(n,)`` or ``(n, k)`` (``vectorized=True``)."""
+        if y.ndim == 1:
+            return self.rhs(t, y)
+        return self.rhs(t, y.T).T
+
+    def balance_residuals(
+        self, t: np.ndarray | float, q: np.ndarray, qdot: np.ndarray
+    ) -> np.ndarray:
+        """Net force (x, y), net torque and joint torque balances from eq. (1) directly."""
+        return eq.balance_residuals(
+            q,
+            qdot,
+            self.B(t),
+            self.lengths,
+            self.magnetizations,
+            self.c_t,
+            self.c_n,
+            self.joint_torques(q),
+        )
+
+    # ------------------------------------------------------------------ geometry
+    def link_centers(self, q: np.ndarray) -> np.ndarray:
+        """Link centres [m], shape ``(..., N, 2)``."""
+        return eq.link_centers(q, self.lengths)
+
+    def link_endpoints(self, q: np.ndarray) -> np.ndarray:
+        """Link end points [m], shape ``(..., N, 2, 2)`` (rear end, front end)."""
+        return eq.link_endpoints(q, self.lengths)
+
+    def joint_positions(self, q: np.ndarray) -> np.ndarray:
+        """Joint positions [m], shape ``(..., N-1, 2)``."""
+        return eq.joint_positions(q, self.lengths)
+
+    @property
+    def period(self) -> float | None:
+        """Period of the field [s], or ``None``."""
+        p = getattr(self.field, "period", None)
+        return None if p is None else p  # type: ignore[return-value]
+
+    def __repr__(self) -> str:
+        return f"ChainModel(swimmer={self.swimmer!r}, field={self.field!r})"

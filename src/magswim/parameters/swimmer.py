@@ -1,0 +1,267 @@
+"""Physical parameters of an N-link magnetic swimmer, and the paper's dimensionless groups.
+
+The reference swimmer (paper, Fig. 1(a)) has two slender links of length ``l`` and radius ``a`` in a
+fluid of viscosity ``mu``, joined by a torsion spring of stiffness ``k``, with magnetizations
+``h1, h2`` along the links. Resistive force theory gives the axial drag coefficient per unit length
+``c_t = 2 pi mu / ln(l/a)`` and the normal one ``c_n = 2 c_t`` (paper, after eq. 1).
+
+Characteristic times (paper, text after Fig. 2):
+
+* visco-magnetic time ``t_m = 4 c_t l^3 / (3 b_x h2)``,
+* visco-elastic time ``t_k = c_t l^3 / (12 k)``,
+
+and the dimensionless groups ``alpha = t_m/t_k = 16 k/(b_x h2)`` and ``beta = h1/h2``. magswim's
+dimensionless unit system is ``l = 1``, ``t_m = 1``, ``b_x = 1``, ``h2 = 1``; then
+``c_t = 3/4``, ``k = alpha/16`` and ``h1 = beta``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from magswim import _validation as check
+from magswim.errors import ParameterError
+
+
+def drag_coefficient(viscosity: float, length: float, radius: float) -> float:
+    """Axial resistive-force coefficient ``c_t = 2 pi mu / ln(l/a)`` (paper, eq. 1).
+
+    Parameters
+    ----------
+    viscosity
+        Fluid viscosity ``mu`` [Pa s]; > 0.
+    length
+        Link length ``l`` [m]; > 0.
+    radius
+        Link radius ``a`` [m]; ``0 < a < l`` (slender-body theory needs ``ln(l/a) > 0``).
+
+    Returns
+    -------
+    float
+        ``c_t`` [Pa s] (force per unit length per unit velocity).
+    """
+    mu = check.positive("viscosity", viscosity)
+    l = check.positive("length", length)
+    a = check.positive("radius", radius)
+    if a >= l:
+        raise ParameterError(
+            "radius", radius, f"< length = {l:g}", "ln(l/a) <= 0: the link is not slender"
+        )
+    return 2.0 * math.pi * mu / math.log(l / a)
+
+
+@dataclass(frozen=True)
+class Swimmer:
+    """An N-link planar swimmer (N >= 2), the paper's two-link swimmer being N = 2.
+
+    Link ``i`` has length ``lengths[i]`` and magnetization ``magnetizations[i]`` (magnetic moment
+    along the link axis). Joint ``j`` connects links ``j`` and ``j+1`` and has torsion stiffness
+    ``stiffnesses[j]`` (negative stiffness is a destabilizing spring, paper case III).
+
+    Parameters
+    ----------
+    lengths
+        Link lengths [m], each > 0.
+    magnetizations
+        Link magnetizations ``h_i`` [A m^2] (torque = h t x B); any finite sign.
+    stiffnesses
+        Joint torsion stiffnesses ``k_j`` [N m / rad]; any finite sign.
+    c_t
+        Axial drag coefficient per unit length [Pa s]; > 0.
+    drag_ratio
+        ``c_n / c_t``; > 0 (2 for slender rods, the paper's value; 1 is isotropic drag).
+    """
+
+    lengths: tuple[float, ...] = (1.0, 1.0)
+    magnetizations: tuple[float, ...] = (0.0, 1.0)
+    stiffnesses: tuple[float, ...] = (0.3,)
+    c_t: float = 1.0
+    drag_ratio: float = 2.0
+
+    def __post_init__(self) -> None:
+        n = len(self.lengths)
+        if n < 2:
+            raise ParameterError("lengths", self.lengths, "a sequence of at least 2 link lengths")
+        lengths = check.sequence("lengths", self.lengths, n)
+        if np.any(lengths <= 0):
+            raise ParameterError("lengths", self.lengths, "all > 0")
+        mags = check.sequence("magnetizations", self.magnetizations, n)
+        ks = check.sequence("stiffnesses", self.stiffnesses, n - 1)
+        object.__setattr__(self, "lengths", tuple(float(v) for v in lengths))
+        object.__setattr__(self, "magnetizations", tuple(float(v) for v in mags))
+        object.__setattr__(self, "stiffnesses", tuple(float(v) for v in ks))
+        object.__setattr__(self, "c_t", check.positive("c_t", self.c_t))
+        object.__setattr__(self, "drag_ratio", check.positive("drag_ratio", self.drag_ratio))
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def two_link(
+        cls,
+        *,
+        l: float = 1.0,
+        k: float = 0.3,
+        h1: float = 0.0,
+        h2: float = 1.0,
+        c_t: float | None = None,
+        radius: float | None = None,
+        viscosity: float | None = None,
+        drag_ratio: float = 2.0,
+    ) -> Swimmer:
+        """The paper's two-link swimmer with equal link lengths ``l``.
+
+        Give either ``c_t`` [Pa s] directly, or ``radius`` [m] and ``viscosity`` [Pa s], from which
+        ``c_t = 2 pi mu/ln(l/a)``. With neither, ``c_t = 1``.
+        """
+        if c_t is not None and (radius is not None or viscosity is not None):
+            raise ParameterError(
+                "c_t", c_t, "given alone, or replaced by radius and viscosity (not both)"
+            )
+        if c_t is None:
+            if (radius is None) != (viscosity is None):
+                missing = "viscosity" if viscosity is None else "radius"
+                raise ParameterError(missing, None, "given together with the other")
+            c_t = 1.0 if radius is None else drag_coefficient(viscosity, l, radius)  # type: ignore[arg-type]
+        return cls((l, l), (h1, h2), (k,), c_t, drag_ratio)
+
+    @classmethod
+    def chain(
+        cls,
+        n_links: int,
+        *,
+        length: float | Sequence[float] = 1.0,
+        magnetization: float | Sequence[float] = 1.0,
+        stiffness: float | Sequence[float] = 0.3,
+        c_t: float = 1.0,
+        drag_ratio: float = 2.0,
+    ) -> Swimmer:
+        """An ``n_links`` chain; scalars are repeated on every link or joint."""
+        if not isinstance(n_links, int | np.integer) or n_links < 2:
+            raise ParameterError("n_links", n_links, "an integer >= 2")
+
+        def expand(name: str, v: float | Sequence[float], m: int) -> tuple[float, ...]:
+            arr = np.atleast_1d(np.asarray(v, dtype=float))
+            if arr.size == 1:
+                arr = np.full(m, arr.item())
+            if arr.shape != (m,):
+                raise ParameterError(name, v, f"a scalar or a sequence of {m} values")
+            return tuple(arr.tolist())
+
+        return cls(
+            expand("length", length, n_links),
+            expand("magnetization", magnetization, n_links),
+            expand("stiffness", stiffness, n_links - 1),
+            c_t,
+            drag_ratio,
+        )
+
+    @classmethod
+    def from_dimensionless(
+        cls,
+        alpha: float,
+        beta: float,
+        *,
+        l: float = 1.0,
+        b_x: float = 1.0,
+        h2: float = 1.0,
+        t_m: float = 1.0,
+        drag_ratio: float = 2.0,
+    ) -> Swimmer:
+        """The two-link swimmer with given ``alpha = t_m/t_k`` and ``beta = h1/h2``.
+
+        The scales ``l`` [m], ``b_x`` [T], ``h2`` [A m^2] and ``t_m`` [s] fix the physical units;
+        the defaults are magswim's dimensionless units (then ``c_t = 3/4``, ``k = alpha/16``).
+        """
+        alpha = check.finite("alpha", alpha)
+        beta = check.finite("beta", beta)
+        l = check.positive("l", l)
+        b_x = check.positive("b_x", b_x)
+        h2 = check.finite("h2", h2)
+        if h2 == 0:
+            raise ParameterError("h2", h2, "nonzero (t_m = 4 c_t l^3/(3 b_x h2))")
+        t_m = check.positive("t_m", t_m)
+        c_t = 3.0 * b_x * h2 * t_m / (4.0 * l**3)
+        if c_t <= 0:
+            raise ParameterError("h2", h2, "> 0 for t_m > 0")
+        k = alpha * b_x * h2 / 16.0
+        return cls((l, l), (beta * h2, h2), (k,), c_t, drag_ratio)
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def n_links(self) -> int:
+        """Number of links N."""
+        return len(self.lengths)
+
+    @property
+    def c_n(self) -> float:
+        """Normal drag coefficient per unit length ``c_n = drag_ratio * c_t`` [Pa s]."""
+        return self.drag_ratio * self.c_t
+
+    @property
+    def is_two_link(self) -> bool:
+        """True for the paper's swimmer: two links of equal length."""
+        return self.n_links == 2 and self.lengths[0] == self.lengths[1]
+
+
+@dataclass(frozen=True)
+class DimensionlessGroups:
+    """The paper's characteristic times and dimensionless groups of a two-link swimmer.
+
+    Attributes
+    ----------
+    t_m
+        Visco-magnetic time ``4 c_t l^3/(3 b_x h2)`` [s].
+    t_k
+        Visco-elastic time ``c_t l^3/(12 k)`` [s] (``inf`` for a free joint, ``k = 0``; negative
+        for a destabilizing spring).
+    alpha
+        ``t_m/t_k = 16 k/(b_x h2)``.
+    beta
+        ``h1/h2``.
+    omega
+        Normalised frequency ``omega t_m`` (``None`` when no frequency was given).
+    eps
+        Field amplitude ratio ``b_y/b_x`` (``None`` when not given).
+    """
+
+    t_m: float
+    t_k: float
+    alpha: float
+    beta: float
+    omega: float | None = None
+    eps: float | None = None
+
+
+def dimensionless_groups(
+    swimmer: Swimmer, b_x: float, omega: float | None = None, eps: float | None = None
+) -> DimensionlessGroups:
+    """Characteristic times and ``(alpha, beta, omega t_m)`` of a two-link swimmer.
+
+    Parameters
+    ----------
+    swimmer
+        A two-link swimmer with equal links (``swimmer.is_two_link``) and ``h2 != 0``.
+    b_x
+        Constant field component [T]; > 0.
+    omega
+        Field angular frequency [rad/s], optional.
+    eps
+        Field amplitude ratio, optional (copied through).
+    """
+    if not swimmer.is_two_link:
+        raise ParameterError(
+            "swimmer", swimmer, "a two-link swimmer with equal link lengths for alpha, beta"
+        )
+    b_x = check.positive("b_x", b_x)
+    l = swimmer.lengths[0]
+    h1, h2 = swimmer.magnetizations
+    if h2 == 0:
+        raise ParameterError("h2", h2, "nonzero (t_m = 4 c_t l^3/(3 b_x h2))")
+    k = swimmer.stiffnesses[0]
+    t_m = 4.0 * swimmer.c_t * l**3 / (3.0 * b_x * h2)
+    t_k = math.inf if k == 0 else swimmer.c_t * l**3 / (12.0 * k)
+    w = None if omega is None else check.positive("omega", omega) * t_m
+    return DimensionlessGroups(t_m, t_k, 16.0 * k / (b_x * h2), h1 / h2, w, eps)

@@ -1,0 +1,1 @@
+"""Figures of the paper and beyond, in one consistent style (presentation layer)."""

@@ -1,0 +1,244 @@
+"""Time integration of the equations of motion with SciPy (``scipy.integrate.solve_ivp``).
+
+:func:`simulate` integrates a :class:`~magswim.model.ChainModel` from an initial state and returns a
+:class:`Trajectory`: times, states, dense output, the model, and the solver's status, message and
+work counters. A batched model (parameter arrays) is integrated as one flattened system.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import OdeSolution, solve_ivp
+
+from magswim import _validation as check
+from magswim.errors import NumericalError, ParameterError, SolverStatus
+from magswim.model.chain import ChainModel
+
+#: ``solve_ivp`` methods accepted by magswim.
+METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+@dataclass
+class Trajectory:
+    """Result of :func:`simulate`.
+
+    Attributes
+    ----------
+    t
+        Output times [s], shape ``(n_t,)``.
+    q
+        States at ``t``, shape ``(n_t,) + batch_shape + (N+2,)``: ``(x, y, theta, phi_1, ...)`` in
+        [m, m, rad, rad, ...].
+    model
+        The model that was integrated.
+    status
+        :class:`~magswim.errors.SolverStatus` of the integration.
+    message
+        The integrator's message.
+    nfev, njev, nlu
+        Right-hand side evaluations, Jacobian evaluations and LU decompositions.
+    method, rtol, atol
+        Integrator settings used.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    model: ChainModel
+    status: SolverStatus
+    message: str
+    nfev: int
+    njev: int
+    nlu: int
+    method: str
+    rtol: float
+    atol: float
+    sol: OdeSolution | None = field(default=None, repr=False)
+
+    @property
+    def success(self) -> bool:
+        """True when the integration reached the end of the time span."""
+        return self.status.ok
+
+    def __call__(self, t: np.ndarray | float) -> np.ndarray:
+        """Dense output: states at arbitrary times within the span, ``np.shape(t) + state``."""
+        if self.sol is None:
+            raise NumericalError("this trajectory was computed without dense output")
+        t = np.asarray(t, dtype=float)
+        y = self.sol(t.ravel())  # (n_flat, n_t)
+        state = self.q.shape[1:]
+        return y.T.reshape(t.shape + state)
+
+    @property
+    def x(self) -> np.ndarray:
+        """x of link 1's centre [m]."""
+        return self.q[..., 0]
+
+    @property
+    def y(self) -> np.ndarray:
+        """y of link 1's centre [m]."""
+        return self.q[..., 1]
+
+    @property
+    def theta(self) -> np.ndarray:
+        """Orientation of link 1 [rad]."""
+        return self.q[..., 2]
+
+    @property
+    def phi(self) -> np.ndarray:
+        """Joint angles [rad], shape ``(n_t, ..., N-1)``; for N = 2 use ``phi[..., 0]``."""
+        return self.q[..., 3:]
+
+    def link_endpoints(self) -> np.ndarray:
+        """End points of every link at every output time [m], ``(n_t, ..., N, 2, 2)``."""
+        return self.model.link_endpoints(self.q)
+
+    def link_centers(self) -> np.ndarray:
+        """Centres of every link at every output time [m], ``(n_t, ..., N, 2)``."""
+        return self.model.link_centers(self.q)
+
+
+def initial_state(model: ChainModel, q0: np.ndarray | None) -> np.ndarray:
+    """Validated initial state of shape ``batch_shape + (N+2,)`` (zeros when ``q0`` is None)."""
+    shape = model.batch_shape + (model.n_coords,)
+    if q0 is None:
+        return np.zeros(shape)
+    q0 = check.finite_array("q0", q0)
+    try:
+        return np.broadcast_to(q0, shape).astype(float)
+    except ValueError:
+        raise ParameterError("q0", q0.shape, f"an array broadcastable to {shape}") from None
+
+
+def solve(
+    model: ChainModel,
+    q0: np.ndarray,
+    t_span: tuple[float, float],
+    *,
+    t_eval: np.ndarray | None = None,
+    method: str = "LSODA",
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    max_step: float = np.inf,
+    dense_output: bool = False,
+    rhs: Callable[[float, np.ndarray], np.ndarray] | None = None,
+) -> Trajectory:
+    """Integrate without input checks on ``q0`` (internal workhorse of :func:`simulate`)."""
+    state_shape = q0.shape
+    if rhs is None:
+        if model.batch_shape:
+
+            def rhs(t: float, y: np.ndarray) -> np.ndarray:
+                return model.rhs(t, y.reshape(state_shape)).ravel()
+        else:
+            rhs = model.ode
+    res = solve_ivp(
+        rhs,
+        t_span,
+        q0.ravel(),
+        method=method,
+        t_eval=t_eval,
+        rtol=rtol,
+        atol=atol,
+        max_step=max_step,
+        dense_output=dense_output,
+    )
+    status = SolverStatus.SUCCESS if res.status == 0 else SolverStatus.INTEGRATION_FAILED
+    q = res.y.T.reshape((res.t.size,) + state_shape)
+    if status.ok and not np.all(np.isfinite(q)):
+        status = SolverStatus.NON_FINITE
+    return Trajectory(
+        t=res.t,
+        q=q,
+        model=model,
+        status=status,
+        message=str(res.message),
+        nfev=int(res.nfev),
+        njev=int(res.njev),
+        nlu=int(res.nlu),
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        sol=res.sol,
+    )
+
+
+def simulate(
+    model: ChainModel,
+    t_span: tuple[float, float] | float,
+    q0: np.ndarray | None = None,
+    *,
+    t_eval: np.ndarray | None = None,
+    n_eval: int | None = 1001,
+    method: str = "LSODA",
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    max_step: float = np.inf,
+    dense_output: bool = True,
+    raise_on_failure: bool = True,
+) -> Trajectory:
+    """Integrate the equations of motion (eq. 3) over a time span.
+
+    Parameters
+    ----------
+    model
+        The swimmer model.
+    t_span
+        ``(t0, t1)`` [s], or just ``t1`` (then ``t0 = 0``).
+    q0
+        Initial state ``(x, y, theta, phi...)`` [m, m, rad, rad...]; zeros by default (the
+        paper's ``q(0) = 0``).
+    t_eval
+        Output times [s]; by default ``n_eval`` equally spaced times over the span (``n_eval =
+        None`` keeps the integrator's own steps).
+    method, rtol, atol, max_step
+        Passed to :func:`scipy.integrate.solve_ivp`. LSODA switches automatically between stiff
+        and non-stiff methods, which suits large ``alpha`` (fast joint relaxation).
+    dense_output
+        Keep a continuous interpolant (call the trajectory with times to evaluate it).
+    raise_on_failure
+        Raise :class:`~magswim.errors.NumericalError` when the integrator fails; otherwise
+        return the partial trajectory with its status.
+
+    Returns
+    -------
+    Trajectory
+    """
+    if np.ndim(t_span) == 0:
+        t_span = (0.0, float(t_span))  # type: ignore[arg-type]
+    t0 = check.finite("t_span[0]", t_span[0])  # type: ignore[index]
+    t1 = check.finite("t_span[1]", t_span[1])  # type: ignore[index]
+    if t1 <= t0:
+        raise ParameterError("t_span", (t0, t1), "an interval (t0, t1) with t1 > t0")
+    if method not in METHODS:
+        raise ParameterError("method", method, f"one of {', '.join(METHODS)}")
+    rtol = check.in_range("rtol", rtol, 1e-14, 1e-1)
+    atol = check.positive("atol", atol)
+    if t_eval is None and n_eval is not None:
+        if not isinstance(n_eval, int | np.integer) or n_eval < 2:
+            raise ParameterError("n_eval", n_eval, "an integer >= 2")
+        t_eval = np.linspace(t0, t1, int(n_eval))
+    elif t_eval is not None:
+        t_eval = check.finite_array("t_eval", t_eval)
+        if t_eval.ndim != 1 or np.any(t_eval < t0) or np.any(t_eval > t1):
+            raise ParameterError("t_eval", "array", f"a 1-D array of times in [{t0}, {t1}]")
+    y0 = initial_state(model, q0)
+    traj = solve(
+        model,
+        y0,
+        (t0, t1),
+        t_eval=t_eval,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        max_step=max_step,
+        dense_output=dense_output,
+    )
+    if raise_on_failure and not traj.success:
+        raise NumericalError(
+            f"integration failed at t={traj.t[-1]:.6g}: {traj.status.message}: {traj.message}",
+            traj.status,
+        )
+    return traj
