@@ -28,7 +28,7 @@ from importlib import resources
 
 from magswim.errors import ParameterError
 
-DATA_PACKAGE = "magswim.data"
+DATA_PACKAGE = "magswim"
 DATA_FILE = "experiments.csv"
 SOURCES_FILE = "experiments_sources.json"
 
@@ -99,7 +99,7 @@ _FLOAT_COLUMNS = (
 
 def load_experiments() -> list[Experiment]:
     """The experimental rows of Table I from the packaged CSV file."""
-    text = resources.files(DATA_PACKAGE).joinpath(DATA_FILE).read_text(encoding="utf-8")
+    text = resources.files(DATA_PACKAGE).joinpath("data", DATA_FILE).read_text(encoding="utf-8")
     rows = list(csv.DictReader(text.splitlines()))
     out = []
     for row in rows:
@@ -122,7 +122,7 @@ def load_experiments() -> list[Experiment]:
 
 def load_sources() -> dict:
     """The references and column meanings of the experimental data (packaged JSON file)."""
-    text = resources.files(DATA_PACKAGE).joinpath(SOURCES_FILE).read_text(encoding="utf-8")
+    text = resources.files(DATA_PACKAGE).joinpath("data", SOURCES_FILE).read_text(encoding="utf-8")
     return json.loads(text)
 
 
