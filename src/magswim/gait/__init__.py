@@ -2,6 +2,7 @@
 
 from magswim.gait.marching import march_gait
 from magswim.gait.measure import GAIT_METHODS, measure_gait
+from magswim.gait.periodic import periodic_gait
 from magswim.gait.result import GaitResult
 
-__all__ = ["GAIT_METHODS", "GaitResult", "march_gait", "measure_gait"]
+__all__ = ["GAIT_METHODS", "GaitResult", "march_gait", "measure_gait", "periodic_gait"]

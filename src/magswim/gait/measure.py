@@ -6,11 +6,16 @@ from collections.abc import Callable
 
 from magswim.errors import ParameterError
 from magswim.gait.marching import march_gait
+from magswim.gait.periodic import periodic_gait
 from magswim.gait.result import GaitResult
 from magswim.model.chain import ChainModel
 
-#: Gait methods by name. ``"march"``: time-marching from rest (:func:`march_gait`).
-GAIT_METHODS: dict[str, Callable[..., GaitResult]] = {"march": march_gait}
+#: Gait methods by name. ``"march"``: time-marching from rest (:func:`march_gait`);
+#: ``"periodic"``: the periodic orbit by harmonic balance (:func:`periodic_gait`).
+GAIT_METHODS: dict[str, Callable[..., GaitResult]] = {
+    "march": march_gait,
+    "periodic": periodic_gait,
+}
 
 
 def measure_gait(model: ChainModel, method: str = "march", **options: object) -> GaitResult:

@@ -24,7 +24,7 @@ examples:
       --h1 0 --h2 1e-13 --bx 1e-3 --omega 10
 """
 
-DEFAULT_METHOD = "march"
+DEFAULT_METHOD = "periodic"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -36,9 +36,7 @@ def register(parser: argparse.ArgumentParser) -> None:
         help="periodic: solve for the periodic orbit directly; march: integrate from rest until "
         "X settles (default: %(default)s)",
     )
-    parser.add_argument(
-        "--json", action="store_true", help="print one JSON object instead of text"
-    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     parser.set_defaults(func=run)
 
 
@@ -67,8 +65,10 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(out)
     else:
-        print(f"alpha = {out['alpha']:.6g}, beta = {out['beta']:.6g}, eps = {eps:.6g}, "
-              f"omega = {out['omega']:.6g} / t_m   [{res.method}: {res.message}]")
+        print(
+            f"alpha = {out['alpha']:.6g}, beta = {out['beta']:.6g}, eps = {eps:.6g}, "
+            f"omega = {out['omega']:.6g} / t_m   [{res.method}: {res.message}]"
+        )
         print(f"X = {X:.10g} l   (X/(eps^2 l) = {out['X_norm']})")
         print(f"V = {V:.10g} l/t_m   (V/(eps^2 l/t_m) = {out['V_norm']})")
     return 0
