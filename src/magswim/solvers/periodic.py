@@ -642,6 +642,7 @@ def periodic_orbit(
 
     todo = np.flatnonzero(~unstable)
     a_final: dict[int, np.ndarray] = {}
+    prev_nodes = np.zeros((0, 1, n))
     for li, k in enumerate(levels):
         if todo.size == 0:
             break
@@ -756,6 +757,7 @@ def _continuation(dyn, m: int, a0_jac: np.ndarray, max_iter: int, tol: float):
     eps_full = dyn.p["eps"] if hasattr(dyn, "p") else dyn.params["eps"]
     a = None
     nfev = 0
+    prev = 1.0
     for frac in (0.25, 0.5, 0.75, 1.0):
         d = dyn.with_eps(eps_full * frac)
         a0 = _linear_guess(d, m, a0_jac) if a is None else a * (frac / prev)
