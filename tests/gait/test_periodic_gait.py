@@ -1,0 +1,62 @@
+"""The "periodic" gait method and its use by ``magswim gait``."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from magswim.errors import NumericalError, SolverStatus
+from magswim.gait import GAIT_METHODS, march_gait, measure_gait, periodic_gait
+from magswim.model.chain import ChainModel
+from magswim.parameters.field import OscillatingField
+from magswim.parameters.swimmer import Swimmer
+from magswim.presentation.cli import main
+
+
+def test_registered_and_default_in_cli():
+    assert GAIT_METHODS["periodic"] is periodic_gait
+    from magswim.presentation.commands import gait
+
+    assert gait.DEFAULT_METHOD == "periodic"
+
+
+def test_physical_fig1_swimmer_matches_march():
+    """The paper's Fig. 1 example in SI-like units (c_t = 1): periodic vs time-marching."""
+    model = ChainModel(Swimmer.two_link(k=0.3, h1=0.0, h2=1.0), OscillatingField(1.0, 0.4, 1.0))
+    per = measure_gait(model, method="periodic")
+    ref = march_gait(model, rtol_X=1e-11, method="DOP853", rtol=1e-12, atol=1e-14)
+    assert per.method == "periodic" and per.status is SolverStatus.SUCCESS
+    # marching settles to 1e-11 and integrates at rtol 1e-12: 1e-9 is the issue's target
+    assert per.X == pytest.approx(ref.X, rel=1e-9)
+    assert per.V == pytest.approx(per.X / (2 * np.pi / 1.0), rel=1e-14)
+    assert per.extra["n_harmonics"] >= 8
+    assert len(per.extra["floquet_multipliers"]) == 2
+    assert max(abs(m) for m in per.extra["floquet_multipliers"]) < 1
+
+
+def test_failure_raises_for_single_point_and_reports_for_batch():
+    with pytest.raises(NumericalError, match="eq. \\(5\\)"):
+        periodic_gait(ChainModel.dimensionless(-2.0, 0.0, 0.4, 1.0))
+    res = periodic_gait(ChainModel.dimensionless(np.array([-2.0, 5.0]), 0.0, 0.4, 1.0))
+    assert res.status is SolverStatus.UNSTABLE_PARAMETERS
+    assert np.isnan(res.X[0]) and np.isfinite(res.X[1])
+    assert list(res.extra["point_status"]) == [
+        SolverStatus.UNSTABLE_PARAMETERS,
+        SolverStatus.SUCCESS,
+    ]
+
+
+def test_cli_gait_json_has_harmonics_and_multipliers(capsys):
+    assert main(["gait", "--alpha", "5", "--omega", "2.236", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["method"] == "periodic"
+    assert out["n_harmonics"] >= 8
+    assert len(out["floquet_multipliers"]) == 2
+
+
+def test_cli_gait_unstable_is_one_line_exit_2(capsys):
+    assert main(["gait", "--alpha", "-3", "--omega", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "eq. (5)" in err[0]
