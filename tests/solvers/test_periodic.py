@@ -33,9 +33,7 @@ CASES = [
 
 def one_period(model: ChainModel, q0: np.ndarray, period: float) -> np.ndarray:
     """State after one period from q0 with a tight DOP853 integration (independent of HB)."""
-    res = solve_ivp(
-        model.ode, (0.0, period), q0, method="DOP853", rtol=1e-13, atol=1e-15
-    )
+    res = solve_ivp(model.ode, (0.0, period), q0, method="DOP853", rtol=1e-13, atol=1e-15)
     assert res.status == 0
     return res.y[:, -1]
 
@@ -44,9 +42,15 @@ def test_fast_two_link_matches_generic_core():
     rng = np.random.default_rng(1)
     p = 6
     params = dict(
-        l1=rng.uniform(0.5, 2, p), l2=rng.uniform(0.5, 2, p), c_t=rng.uniform(0.5, 2, p),
-        c_n=rng.uniform(0.5, 3, p), h1=rng.uniform(-1, 1, p), h2=rng.uniform(0.2, 1, p),
-        k=rng.uniform(-0.3, 1, p), b_x=rng.uniform(0.5, 2, p), eps=rng.uniform(0, 1, p),
+        l1=rng.uniform(0.5, 2, p),
+        l2=rng.uniform(0.5, 2, p),
+        c_t=rng.uniform(0.5, 2, p),
+        c_n=rng.uniform(0.5, 3, p),
+        h1=rng.uniform(-1, 1, p),
+        h2=rng.uniform(0.2, 1, p),
+        k=rng.uniform(-0.3, 1, p),
+        b_x=rng.uniform(0.5, 2, p),
+        eps=rng.uniform(0, 1, p),
         omega=rng.uniform(0.1, 10, p),
     )
     fast, generic = TwoLinkShapeDynamics(**params), GenericShapeDynamics(params=params)

@@ -160,14 +160,11 @@ def _sweep_id(mode: str, coords: Mapping[str, np.ndarray], options: Mapping[str,
 # ---------------------------------------------------------------------------- dataset
 def _leading_order(alpha: np.ndarray, beta: np.ndarray, omega: np.ndarray):
     """Leading-order ``X/(eps^2 l)``, ``V/(eps^2 l/t_m)`` and eq. (5) stability (theory)."""
-    try:
-        from magswim.analysis import theory
-    except ImportError:  # pragma: no cover - until magswim.analysis.theory is available
-        nan = np.full(np.shape(alpha), np.nan)
-        return nan, nan, np.full(np.shape(alpha), -1, dtype=np.int8), False
+    from magswim.analysis import theory
+
     with np.errstate(all="ignore"):
-        xn = np.asarray(theory.X_norm(omega, alpha, beta), dtype=float)
-        vn = np.asarray(theory.V_norm(omega, alpha, beta), dtype=float)
+        xn = np.asarray(theory.X_norm(omega, alpha, beta, where_unstable=np.nan), dtype=float)
+        vn = np.asarray(theory.V_norm(omega, alpha, beta, where_unstable=np.nan), dtype=float)
         st = np.asarray(theory.is_stable(alpha, beta)).astype(np.int8)
     return xn, vn, st, True
 
@@ -213,7 +210,7 @@ def _empty_dataset(
         stable,
         {
             "units": "1",
-            "long_name": "straight state stable by eq. (5) (1 yes, 0 no, -1 unknown)",
+            "long_name": "straight state stable by eq. (5) (1 yes, 0 no)",
         },
     )
     ds["status"] = (axes, np.zeros(shape, dtype=np.int8), _status_attrs())
