@@ -72,3 +72,14 @@ def test_model_row_from_designs_agrees_with_paper():
     assert b.X_star_norm == pytest.approx(0.31, abs=0.005)
     assert b.V_star_norm == pytest.approx(0.15, abs=0.005)
     assert b.f_v_t_m == pytest.approx(0.29, abs=0.005)
+
+
+def test_model_row_agrees_with_designs_table_one_row():
+    pytest.importorskip("magswim.analysis.designs")
+    b = ex.model_bounds()
+    row = b.extra["designs_table_one_row"]
+    # Two assemblies of the same row from the same designs (bounds_from here, table_one_row in
+    # designs): identical formulas, so equal to rounding.
+    assert b.X_star_norm == pytest.approx(row["X_star_norm"], rel=1e-12)
+    assert b.V_star_norm == pytest.approx(row["V_star_norm"], rel=1e-12)
+    assert b.f_v_t_m == pytest.approx(row["f_v_t_m"], rel=1e-12)

@@ -21,6 +21,7 @@ model row as missing rather than inventing it.
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import math
 from dataclasses import dataclass, field
@@ -179,38 +180,34 @@ def bounds_from(
 def model_bounds() -> ModelBounds:
     """The model row of Table I from :mod:`magswim.analysis.designs`.
 
+    ``X*`` from :func:`~magswim.analysis.designs.displacement_bound_case_I` and ``V*, f_v`` from
+    the case III optimum :func:`~magswim.analysis.designs.optimal_design` ``("III")``, combined by
+    :func:`bounds_from`. ``extra["designs_table_one_row"]`` holds designs' own
+    :func:`~magswim.analysis.designs.table_one_row` for comparison.
+
     Raises
     ------
     ImportError
-        While :mod:`magswim.analysis.designs` (or the function it needs) is missing.
+        While :mod:`magswim.analysis.designs` is missing.
     """
-    from magswim.analysis import designs  # optional until that module exists
-
-    for name in ("table_i_model_row", "table_I_model_row", "model_row", "table_i_model"):
-        fn = getattr(designs, name, None)
-        if callable(fn):
-            return _bounds_from_row(fn(), f"magswim.analysis.designs.{name}()")
-    raise ImportError("magswim.analysis.designs provides no Table I model row function")
-
-
-def _get(obj: object, *names: str) -> float:
-    for n in names:
-        if isinstance(obj, dict) and n in obj:
-            return float(obj[n])
-        if hasattr(obj, n):
-            return float(getattr(obj, n))
-    raise ImportError(f"the designs result {obj!r} has none of the fields {names}")
-
-
-def _bounds_from_row(row: object, source: str) -> ModelBounds:
-    return bounds_from(
-        _get(row, "X_max_norm_l", "X_max_norm", "X_bound_norm", "X_sup_norm"),
-        _get(row, "alpha"),
-        _get(row, "beta"),
-        _get(row, "omega_v", "omega"),
-        _get(row, "V_max_norm_l", "V_max_norm", "V_norm"),
-        source,
+    designs = importlib.import_module("magswim.analysis.designs")  # optional until it exists
+    bound = designs.displacement_bound_case_I()
+    best = designs.optimal_design("III")
+    out = bounds_from(
+        float(bound.value),
+        float(best.alpha),
+        float(best.beta),
+        float(best.omega_v),
+        float(best.V_norm),
+        'magswim.analysis.designs: displacement_bound_case_I(), optimal_design("III")',
     )
+    row = designs.table_one_row()
+    out.extra["designs_table_one_row"] = {
+        "X_star_norm": float(row.X_star_norm),
+        "V_star_norm": float(row.V_star_norm),
+        "f_v_t_m": float(row.f_v_t_m),
+    }
+    return out
 
 
 # ---------------------------------------------------------------------- the table

@@ -24,6 +24,7 @@ Units are magswim's dimensionless ones (``l = t_m = b_x = h2 = 1``) unless state
 from __future__ import annotations
 
 import functools
+import importlib
 import math
 from dataclasses import dataclass
 
@@ -299,35 +300,22 @@ class CaseIIIOptimum:
 
 
 def case_iii_optimum() -> CaseIIIOptimum:
-    """The fastest swimmer's ``alpha, beta, omega_v`` from :mod:`magswim.analysis.designs`.
+    """The fastest swimmer's ``alpha, beta, omega_v``:
+    :func:`magswim.analysis.designs.optimal_design` ``("III")``.
 
     Raises
     ------
     ImportError
-        When :mod:`magswim.analysis.designs` (or the function it needs) does not exist.
+        When :mod:`magswim.analysis.designs` does not exist.
     """
-    from magswim.analysis import designs  # noqa: PLC0415 (optional until it exists)
-
-    for name in ("case_iii", "optimal_case_iii", "case_III"):
-        fn = getattr(designs, name, None)
-        if callable(fn):
-            d = fn()
-            return CaseIIIOptimum(
-                float(_field(d, "alpha")),
-                float(_field(d, "beta")),
-                float(_field(d, "omega", "omega_v")),
-                f"magswim.analysis.designs.{name}()",
-            )
-    raise ImportError("magswim.analysis.designs has no case III optimum function")
-
-
-def _field(obj: object, *names: str) -> float:
-    for n in names:
-        if isinstance(obj, dict) and n in obj:
-            return obj[n]  # type: ignore[return-value]
-        if hasattr(obj, n):
-            return getattr(obj, n)
-    raise ImportError(f"design result {obj!r} has none of {names}")
+    designs = importlib.import_module("magswim.analysis.designs")
+    d = designs.optimal_design("III")
+    return CaseIIIOptimum(
+        float(d.alpha),
+        float(d.beta),
+        float(d.omega_v),
+        'magswim.analysis.designs.optimal_design("III")',
+    )
 
 
 @dataclass(frozen=True)
