@@ -5,6 +5,7 @@ import pytest
 import sympy as sp
 
 from magswim.analysis.spring_design import (
+    case_iii_optimum,
     case_iii_spring_design,
     derive_spring_law,
     l0_over_b_for_alpha,
@@ -59,18 +60,31 @@ def test_too_weak_spring_cannot_realise_negative_alpha():
         spring_for_alpha(-2.7, k_tilde=0.1, b=0.5)
 
 
-def test_nonlinear_joint_matches_linear_spring_to_leading_order():
-    # X = eps^2 X2 + O(eps^4) for both joints, and they differ only through the phi^3 term of
-    # tau, which enters x at O(eps^4). So D(eps) = X_nl - X_lin must shrink faster than eps^2:
-    # halving eps must divide D/eps^2 by clearly more than 1 (by 4 at leading order). A joint
-    # differing at O(eps^2) would give a ratio near 1.
-    res = {eps: simulate_spring_swimmer(-2.7, 0.45, eps, 1.82) for eps in (0.1, 0.05)}
-    d = {eps: (r.X_nonlinear - r.X_linear) / eps**2 for eps, r in res.items()}
+def _difference_ratio(alpha, beta, omega):
+    res = {eps: simulate_spring_swimmer(alpha, beta, eps, omega) for eps in (0.1, 0.05)}
     for r in res.values():
         assert r.spring.is_destabilizing and r.X_linear > 0
         # nonlinearity is a small correction at these amplitudes (|phi| < 0.1 rad)
-        assert abs(r.relative_difference) < 1e-3
-    assert abs(d[0.05]) < 0.4 * abs(d[0.1])
+        assert abs(r.relative_difference) < 1e-3 and r.max_abs_phi < 0.1
+    d = {eps: r.X_nonlinear - r.X_linear for eps, r in res.items()}
+    return d[0.1] / d[0.05]
+
+
+def test_nonlinear_joint_matches_linear_spring_to_leading_order():
+    # X = eps^2 X2 + O(eps^4) for both joints, and they differ only through the phi^3 term of
+    # tau, which enters x at O(eps^4). So D(eps) = X_nl - X_lin must shrink faster than eps^2:
+    # halving eps divides D by 16 at leading order; a joint differing at O(eps^2) would give 4.
+    # Threshold 8 sits between the two (measured: 15.9).
+    assert _difference_ratio(-1.0, 0.45, 1.0) > 8
+
+
+def test_nonlinear_correction_vanishes_further_at_the_case_iii_optimum():
+    # The phi^3 term acts at O(eps^4) as an amplitude-dependent shift of the stiffness, and
+    # dV/dalpha = 0 at the optimum over (alpha, beta, omega): there D is O(eps^6), so halving
+    # eps divides it by 64 (measured 63.6). Threshold 32 excludes O(eps^4) (16).
+    pytest.importorskip("magswim.analysis.designs")
+    opt = case_iii_optimum()
+    assert _difference_ratio(opt.alpha, opt.beta, opt.omega) > 32
 
 
 def test_case_iii_design_with_given_optimum():
