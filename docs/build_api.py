@@ -20,6 +20,7 @@ import argparse
 import importlib
 import inspect
 import pkgutil
+import re
 import sys
 from pathlib import Path
 
@@ -39,10 +40,29 @@ def public_modules(package: str = "magswim") -> list[str]:
 
 
 def _signature(obj: object) -> str:
+    """The signature, with long or address-bearing default values shortened (deterministic)."""
     try:
-        return str(inspect.signature(obj))  # type: ignore[arg-type]
+        sig = inspect.signature(obj)  # type: ignore[arg-type]
     except (TypeError, ValueError):
         return "(...)"
+    params = []
+    for p in sig.parameters.values():
+        if p.default is not inspect.Parameter.empty:
+            text = repr(p.default)
+            if len(text) > 60 or re.search(r" at 0x[0-9a-f]+", text):
+                p = p.replace(default=_Elided(type(p.default).__name__))
+        params.append(p)
+    return str(sig.replace(parameters=params))
+
+
+class _Elided:
+    """A default value shown as ``<type ...>`` in the reference."""
+
+    def __init__(self, kind: str) -> None:
+        self.kind = kind
+
+    def __repr__(self) -> str:
+        return f"<{self.kind} ...>"
 
 
 def _doc(obj: object, missing: str = "*(no docstring)*") -> str:

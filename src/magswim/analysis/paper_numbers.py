@@ -716,9 +716,9 @@ def evaluate(number: PaperNumber) -> NumberRow:
     return NumberRow(computed=computed, relative_difference=rel, status=status, **common)
 
 
-def evaluate_all(numbers: tuple[PaperNumber, ...] = PAPER_NUMBERS) -> list[NumberRow]:
-    """Every number of :data:`PAPER_NUMBERS`, evaluated."""
-    return [evaluate(n) for n in numbers]
+def evaluate_all(numbers: tuple[PaperNumber, ...] | None = None) -> list[NumberRow]:
+    """Every number of ``numbers`` (default :data:`PAPER_NUMBERS`), evaluated."""
+    return [evaluate(n) for n in (PAPER_NUMBERS if numbers is None else numbers)]
 
 
 def to_markdown(rows: list[NumberRow]) -> str:
