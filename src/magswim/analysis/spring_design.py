@@ -297,6 +297,7 @@ class CaseIIIOptimum:
     beta: float
     omega: float
     source: str
+    V_norm: float | None = None  # leading-order V(omega_v)/(eps^2 l/t_m), when known
 
 
 def case_iii_optimum() -> CaseIIIOptimum:
@@ -315,6 +316,7 @@ def case_iii_optimum() -> CaseIIIOptimum:
         float(d.beta),
         float(d.omega_v),
         'magswim.analysis.designs.optimal_design("III")',
+        float(d.V_norm),
     )
 
 
@@ -354,6 +356,7 @@ def case_iii_spring_design(
             opt.beta if beta is None else float(beta),
             opt.omega if omega is None else float(omega),
             opt.source,
+            opt.V_norm if alpha is None and beta is None and omega is None else None,
         )
     else:
         opt = CaseIIIOptimum(float(alpha), float(beta), float(omega), "given")

@@ -263,6 +263,13 @@ def _spring(ctx: Context, res: StepResult) -> None:
             f"| {s.eps:g} | {s.V_norm_nonlinear:.6f} | {s.V_norm_linear:.6f} | "
             f"{s.relative_difference:.2e} | {s.max_abs_phi:.3f} |"
         )
+    if d0.optimum.V_norm is not None:
+        lines += [
+            "",
+            f"Leading-order theory at this design: V/(eps^2 l/t_m) = {d0.optimum.V_norm:.6f} "
+            "(eq. 8); the simulated speeds approach it as eps -> 0. At this optimum "
+            "dV/dalpha = 0, so the spring's phi^3 term changes V only at relative O(eps^4).",
+        ]
     text = "\n".join(lines)
     path = ctx.out / "spring_design.md"
     path.write_text(text + "\n", encoding="utf-8")
