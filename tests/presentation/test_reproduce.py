@@ -173,3 +173,8 @@ def test_markdown_to_html_subset():
     assert "<h1>T</h1>" in page and "<code>a&lt;b</code>" in page
     assert "<strong>bold</strong>" in page and "<th>h1</th>" in page and "<td>x*y</td>" in page
     assert "<li>item</li>" in page and "code &lt;x&gt;" in page
+
+
+def test_markdown_table_with_escaped_pipes():
+    page = report.markdown_to_html("| a | b |\n| --- | --- |\n| `\\|h1\\| <= 1` | x |\n")
+    assert page.count("<td>") == 2 and "|h1| &lt;= 1" in page

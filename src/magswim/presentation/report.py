@@ -519,7 +519,8 @@ def markdown_to_html(text: str, title: str = "magswim report") -> str:
             flush()
             rows = []
             while i < len(lines) and lines[i].startswith("|"):
-                rows.append([c.strip() for c in lines[i].strip().strip("|").split("|")])
+                cells = re.split(r"(?<!\\)\|", lines[i].strip())[1:-1]
+                rows.append([c.strip().replace("\\|", "|") for c in cells])
                 i += 1
             out.append("<table>")
             for k, row in enumerate(rows):
