@@ -74,10 +74,14 @@ class SolverStatus(enum.Enum):
 _STATUS_MESSAGES = {
     SolverStatus.SUCCESS: "the solver converged",
     SolverStatus.INTEGRATION_FAILED: "the ODE integrator failed (step size too small or error)",
-    SolverStatus.NOT_SETTLED: "the transient did not settle to a periodic state within the time limit",
+    SolverStatus.NOT_SETTLED: (
+        "the transient did not settle to a periodic state within the time limit"
+    ),
     SolverStatus.NOT_CONVERGED: "the iteration did not converge within its iteration limit",
     SolverStatus.DIVERGED: "the iteration diverged",
-    SolverStatus.UNSTABLE_ORBIT: "the periodic orbit is unstable (a Floquet multiplier has |mu| >= 1)",
+    SolverStatus.UNSTABLE_ORBIT: (
+        "the periodic orbit is unstable (a Floquet multiplier has |mu| >= 1)"
+    ),
     SolverStatus.UNSTABLE_PARAMETERS: (
         "the straight state is unstable: parameters violate the stability conditions of eq. (5)"
     ),

@@ -27,6 +27,7 @@ def march_gait(
     method: str = "LSODA",
     rtol: float = 1e-10,
     atol: float = 1e-12,
+    max_nfev_per_period: int = 100_000,
 ) -> GaitResult:
     """Displacement per cycle ``X`` and speed ``V`` by marching through the transient.
 
@@ -49,6 +50,10 @@ def march_gait(
         Periods always integrated before testing.
     method, rtol, atol
         Integrator settings (:func:`scipy.integrate.solve_ivp`).
+    max_nfev_per_period
+        Bound on right-hand side evaluations in one period; a runaway (e.g. an unstable swimmer
+        whose joint spins ever faster, outside the stable region of eq. 5) stops there with a
+        :class:`~magswim.errors.NumericalError`.
 
     Raises
     ------
@@ -63,9 +68,7 @@ def march_gait(
     if np.ndim(period) != 0:
         periods_arr = np.asarray(period)
         if not np.allclose(periods_arr, periods_arr.flat[0]):
-            raise ParameterError(
-                "omega", "array", "a single frequency per batch for time-marching"
-            )
+            raise ParameterError("omega", "array", "a single frequency per batch for time-marching")
         period = float(periods_arr.flat[0])
     rtol_X = check.positive("rtol_X", rtol_X)
     atol_X = check.positive("atol_X", atol_X)
@@ -79,8 +82,14 @@ def march_gait(
     t = 0.0
     for k in range(int(max_periods)):
         traj = solve(
-            model, q, (t, t + period), t_eval=np.array([t + period]), method=method,
-            rtol=rtol, atol=atol,
+            model,
+            q,
+            (t, t + period),
+            t_eval=np.array([t + period]),
+            method=method,
+            rtol=rtol,
+            atol=atol,
+            max_nfev=max_nfev_per_period,
         )
         nfev += traj.nfev
         if not traj.success:

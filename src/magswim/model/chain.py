@@ -161,7 +161,7 @@ class ChainModel:
         )
 
     def ode(self, t: float, y: np.ndarray) -> np.ndarray:
-        """``rhs`` in SciPy's layout: ``y`` of shape ``(n,)`` or ``(n, k)`` (``vectorized=True``)."""
+        """``rhs`` in SciPy's layout: ``y`` of shape ``(n,)`` or ``(n, k)`` (vectorized)."""
         if y.ndim == 1:
             return self.rhs(t, y)
         return self.rhs(t, y.T).T

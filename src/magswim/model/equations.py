@@ -153,7 +153,10 @@ def generalized_forces(
     tau = magnetic_torques(q, B, magnetizations)
     f = np.einsum("...i,ic->...c", tau, angle_map(n_links))
     f = f + np.concatenate(
-        [np.zeros(f.shape[:-1] + (3,)), np.broadcast_to(joint_torques, f.shape[:-1] + (n_links - 1,))],
+        [
+            np.zeros(f.shape[:-1] + (3,)),
+            np.broadcast_to(joint_torques, f.shape[:-1] + (n_links - 1,)),
+        ],
         axis=-1,
     )
     return f

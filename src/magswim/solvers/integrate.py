@@ -100,6 +100,10 @@ class Trajectory:
         return self.model.link_centers(self.q)
 
 
+class _EvaluationLimit(Exception):
+    """Raised inside the right-hand side when ``max_nfev`` is exceeded."""
+
+
 def initial_state(model: ChainModel, q0: np.ndarray | None) -> np.ndarray:
     """Validated initial state of shape ``batch_shape + (N+2,)`` (zeros when ``q0`` is None)."""
     shape = model.batch_shape + (model.n_coords,)
@@ -124,8 +128,13 @@ def solve(
     max_step: float = np.inf,
     dense_output: bool = False,
     rhs: Callable[[float, np.ndarray], np.ndarray] | None = None,
+    max_nfev: int | None = None,
 ) -> Trajectory:
-    """Integrate without input checks on ``q0`` (internal workhorse of :func:`simulate`)."""
+    """Integrate without input checks on ``q0`` (internal workhorse of :func:`simulate`).
+
+    ``max_nfev`` bounds the number of right-hand side evaluations; past it the integration stops
+    with status ``INTEGRATION_FAILED`` (a runaway, e.g. an unstable swimmer spinning ever faster).
+    """
     state_shape = q0.shape
     if rhs is None:
         if model.batch_shape:
@@ -134,17 +143,44 @@ def solve(
                 return model.rhs(t, y.reshape(state_shape)).ravel()
         else:
             rhs = model.ode
-    res = solve_ivp(
-        rhs,
-        t_span,
-        q0.ravel(),
-        method=method,
-        t_eval=t_eval,
-        rtol=rtol,
-        atol=atol,
-        max_step=max_step,
-        dense_output=dense_output,
-    )
+    counted = rhs
+    if max_nfev is not None:
+        calls = [0]
+        inner = rhs
+
+        def counted(t: float, y: np.ndarray) -> np.ndarray:
+            calls[0] += 1
+            if calls[0] > max_nfev:
+                raise _EvaluationLimit
+            return inner(t, y)
+
+    try:
+        res = solve_ivp(
+            counted,
+            t_span,
+            q0.ravel(),
+            method=method,
+            t_eval=t_eval,
+            rtol=rtol,
+            atol=atol,
+            max_step=max_step,
+            dense_output=dense_output,
+        )
+    except _EvaluationLimit:
+        nan = np.full((0,) + state_shape, np.nan)
+        return Trajectory(
+            t=np.array([]),
+            q=nan,
+            model=model,
+            status=SolverStatus.INTEGRATION_FAILED,
+            message=f"stopped after {max_nfev} right-hand side evaluations (runaway or too stiff)",
+            nfev=int(max_nfev),
+            njev=0,
+            nlu=0,
+            method=method,
+            rtol=rtol,
+            atol=atol,
+        )
     status = SolverStatus.SUCCESS if res.status == 0 else SolverStatus.INTEGRATION_FAILED
     q = res.y.T.reshape((res.t.size,) + state_shape)
     if status.ok and not np.all(np.isfinite(q)):
@@ -178,6 +214,7 @@ def simulate(
     max_step: float = np.inf,
     dense_output: bool = True,
     raise_on_failure: bool = True,
+    max_nfev: int | None = None,
 ) -> Trajectory:
     """Integrate the equations of motion (eq. 3) over a time span.
 
@@ -198,6 +235,9 @@ def simulate(
         and non-stiff methods, which suits large ``alpha`` (fast joint relaxation).
     dense_output
         Keep a continuous interpolant (call the trajectory with times to evaluate it).
+    max_nfev
+        Optional bound on right-hand side evaluations; beyond it the integration stops with
+        status ``INTEGRATION_FAILED`` (guards against runaways that never finish).
     raise_on_failure
         Raise :class:`~magswim.errors.NumericalError` when the integrator fails; otherwise
         return the partial trajectory with its status.
@@ -235,10 +275,12 @@ def simulate(
         atol=atol,
         max_step=max_step,
         dense_output=dense_output,
+        max_nfev=max_nfev,
     )
     if raise_on_failure and not traj.success:
+        where = f" at t={traj.t[-1]:.6g}" if traj.t.size else ""
         raise NumericalError(
-            f"integration failed at t={traj.t[-1]:.6g}: {traj.status.message}: {traj.message}",
+            f"integration failed{where}: {traj.status.message}: {traj.message}",
             traj.status,
         )
     return traj

@@ -66,12 +66,19 @@ def run(args: argparse.Namespace) -> int:
     try:
         q0 = np.array([float(v) for v in args.q0.split(",")])
     except ValueError:
-        raise ParameterError("--q0", args.q0, "four comma-separated numbers x,y,theta,phi") from None
+        raise ParameterError(
+            "--q0", args.q0, "four comma-separated numbers x,y,theta,phi"
+        ) from None
     if q0.shape != (4,) or not np.all(np.isfinite(q0)):
         raise ParameterError("--q0", args.q0, "four comma-separated finite numbers x,y,theta,phi")
     traj = simulate(
-        prob.model, (0.0, t_end), q0, n_eval=args.points, method=args.method,
-        rtol=args.rtol, atol=args.atol,
+        prob.model,
+        (0.0, t_end),
+        q0,
+        n_eval=args.points,
+        method=args.method,
+        rtol=args.rtol,
+        atol=args.atol,
     )
     stem = Path(args.out)
     if stem.suffix in (".csv", ".png", ".pdf"):

@@ -48,9 +48,15 @@ def plot_trajectory(traj: Trajectory, *, snapshots: int = 6) -> Figure:
         for k, i in enumerate(idx):
             for link in range(ends.shape[1]):
                 seg = ends[i, link]
-                ax_c.plot(seg[:, 0], seg[:, 1], "-", color="C1" if link else "C2", lw=2.0,
-                          alpha=0.4 + 0.6 * k / max(len(idx) - 1, 1),
-                          label=(f"link {link + 1}" if k == len(idx) - 1 else None))
+                ax_c.plot(
+                    seg[:, 0],
+                    seg[:, 1],
+                    "-",
+                    color="C1" if link else "C2",
+                    lw=2.0,
+                    alpha=0.4 + 0.6 * k / max(len(idx) - 1, 1),
+                    label=(f"link {link + 1}" if k == len(idx) - 1 else None),
+                )
         ax_c.set_xlabel(r"$x$ [$l$]")
         ax_c.set_ylabel(r"$y$ [$l$]")
         ax_c.set_title(r"(c) $x$-$y$ plane")

@@ -1,0 +1,64 @@
+"""Tests of magswim.solvers.integrate.simulate and the Trajectory object."""
+
+import numpy as np
+import pytest
+
+from magswim import ChainModel, NumericalError, ParameterError, SolverStatus, Swimmer, simulate
+
+
+def test_trajectory_carries_status_and_dense_output():
+    model = ChainModel(Swimmer())
+    traj = simulate(model, 10.0, n_eval=51)
+    assert traj.status is SolverStatus.SUCCESS and traj.success
+    assert traj.t.shape == (51,) and traj.q.shape == (51, 4)
+    assert traj.nfev > 0 and traj.message
+    # dense output reproduces the stored samples (same interpolant; 1e-9 = integrator rtol)
+    np.testing.assert_allclose(traj(traj.t[10:20]), traj.q[10:20], rtol=1e-9, atol=1e-12)
+    ends = traj.link_endpoints()
+    assert ends.shape == (51, 2, 2, 2)
+
+
+@pytest.mark.parametrize("method", ["LSODA", "DOP853", "Radau"])
+def test_methods_agree(method):
+    model = ChainModel(Swimmer())
+    ref = simulate(model, 5.0, n_eval=11, method="DOP853", rtol=1e-12, atol=1e-14)
+    traj = simulate(model, 5.0, n_eval=11, method=method, rtol=1e-10, atol=1e-13)
+    # rtol 1e-10 per step over ~5 time units: global error well below 1e-7
+    np.testing.assert_allclose(traj.q, ref.q, atol=1e-7)
+
+
+def test_batched_model_integrates_all_points():
+    model = ChainModel.dimensionless(np.array([1.0, 5.0]), 0.0, 0.4, 1.0)
+    traj = simulate(model, 3.0, n_eval=5)
+    assert traj.q.shape == (5, 2, 4)
+    single = simulate(ChainModel.dimensionless(5.0, 0.0, 0.4, 1.0), 3.0, n_eval=5)
+    np.testing.assert_allclose(traj.q[:, 1], single.q, atol=1e-7)
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "name"),
+    [
+        ((0.0,), {}, "t_span"),
+        (((2.0, 1.0),), {}, "t_span"),
+        ((1.0,), dict(method="Euler"), "method"),
+        ((1.0,), dict(rtol=0.0), "rtol"),
+        ((1.0,), dict(q0=np.zeros(3)), "q0"),
+        ((1.0,), dict(q0=np.array([0, 0, np.nan, 0])), "q0"),
+    ],
+)
+def test_invalid_inputs(args, kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        simulate(ChainModel(Swimmer()), *args, **kwargs)
+
+
+def test_integration_failure_is_reported():
+    # a field blowing up in finite time drives the solver to failure; reported, not NaN
+    from magswim import CustomField
+
+    field = CustomField(lambda t: np.stack([1 / (1 - t) ** 4, np.zeros_like(t)], -1))
+    model = ChainModel(Swimmer(), field)
+    q0 = np.array([0, 0, 1.0, 0.5])
+    with pytest.raises(NumericalError, match="integration failed"):
+        simulate(model, (0, 2.0), q0, method="RK45", max_nfev=5_000)
+    traj = simulate(model, (0, 2.0), q0, method="RK45", raise_on_failure=False, max_nfev=5_000)
+    assert not traj.success and traj.status is not SolverStatus.SUCCESS
