@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import sympy as sp
 
 from magswim.analysis import next_order as no
 from magswim.analysis import theory
@@ -50,3 +51,13 @@ def test_unstable_raises():
         no.fourth_order(1.0, -1.0, 0.0)
     with pytest.raises(ParameterError, match="eps"):
         no.richardson_X4(1.0, 5.0, 0.0, eps=np.array([0.1, 0.2]))
+
+
+def test_floating_point_balance_equals_exact_rational_balance():
+    # the same algorithm in exact arithmetic: X4 = pi * rational; floats agree to rounding
+    for w, a, b in [("2", "5", "0"), ("9/5", "-27/10", "9/20")]:
+        x2, x4 = no.fourth_order_exact(w, a, b)
+        assert (x2 / sp.pi).is_Rational and (x4 / sp.pi).is_Rational
+        fo = no.fourth_order(float(sp.Rational(w)), float(sp.Rational(a)), float(sp.Rational(b)))
+        assert float(x4) == pytest.approx(fo.X4, rel=1e-12)
+        assert float(x2) == pytest.approx(fo.X2, rel=1e-12)

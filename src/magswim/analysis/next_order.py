@@ -133,6 +133,57 @@ def fourth_order(
     return FourthOrder(X2=out(x2), X4=out(x4), error=out(err))
 
 
+def fourth_order_exact(omega: object, alpha: object, beta: object) -> tuple[sp.Expr, sp.Expr]:
+    """Exact ``(X2, X4)`` as SymPy numbers at a rational point, by the same harmonic balance done
+    in exact arithmetic on Laurent polynomials in ``z = e^{i omega t}``.
+
+    ``omega, alpha, beta`` are converted with :func:`sympy.Rational` (pass strings such as
+    ``"9/4"`` for exact values). Each result is ``pi`` times a rational number. Used to check the
+    floating-point :func:`fourth_order`.
+    """
+    w, a, b = (sp.Rational(v) for v in (omega, alpha, beta))  # type: ignore[arg-type]
+    if w <= 0:
+        raise ParameterError("omega", omega, "> 0")
+    if not theory.is_stable(float(a), float(b)):
+        raise ParameterError("alpha, beta", (alpha, beta), theory.STABLE_REGION)
+    f = sym.expanded_vector_field(4)
+    A, bb = sym.linear_system()
+    A = A.subs({sym.alpha: a, sym.beta: b})
+    bb = bb.subs({sym.beta: b})
+    z = sp.Symbol("z")
+    I2 = sp.eye(2)
+    Z = (sp.I * w * I2 - A).LUsolve(bb).applyfunc(sp.nsimplify)
+    q1 = [sp.expand((Z[i] * z - sp.conjugate(Z[i]) / z) / (2 * sp.I)) for i in range(2)]
+    S_z = (z - 1 / z) / (2 * sp.I)
+    subs = {sym.Theta: q1[0], sym.Phi: q1[1], sym.S: S_z, sym.alpha: a, sym.beta: b}
+
+    def laurent(expr: sp.Expr) -> dict[int, sp.Expr]:
+        e = sp.expand(expr.subs(subs, simultaneous=True) * z**8)
+        poly = sp.Poly(e, z)
+        return {m[0] - 8: sp.expand(c) for m, c in zip(poly.monoms(), poly.coeffs(), strict=True)}
+
+    x2 = laurent(f[1][0]).get(0, sp.Integer(0))
+    g3 = [laurent(f[2][i]) for i in (2, 3)]
+    q3 = [sp.Integer(0), sp.Integer(0)]
+    for k in sorted(set(g3[0]) | set(g3[1])):
+        ck = sp.Matrix([g3[0].get(k, 0), g3[1].get(k, 0)])
+        Qk = (sp.I * k * w * I2 - A).LUsolve(ck)
+        q3 = [q3[i] + sp.expand(Qk[i]) * z**k for i in range(2)]
+    f2x = f[1][0]
+    rate4 = (
+        f[3][0]
+        + sp.diff(f2x, sym.Theta) * sp.Symbol("q3a")
+        + sp.diff(f2x, sym.Phi) * sp.Symbol("q3b")
+    )
+    subs[sp.Symbol("q3a")] = q3[0]
+    subs[sp.Symbol("q3b")] = q3[1]
+    x4 = laurent(rate4).get(0, sp.Integer(0))
+    return (
+        sp.nsimplify(sp.simplify(2 * sp.pi * x2 / w)),
+        sp.nsimplify(sp.simplify(2 * sp.pi * x4 / w)),
+    )
+
+
 @dataclass(frozen=True)
 class RichardsonX4:
     """``X4`` fitted to exact (time-marched) ``X(eps)``.
@@ -252,5 +303,6 @@ __all__ = [
     "compare_orders",
     "exact_X",
     "fourth_order",
+    "fourth_order_exact",
     "richardson_X4",
 ]
