@@ -14,7 +14,9 @@ motion. :func:`magswim.analysis.symbolic.expanded_vector_field` gives the homoge
 The products are trigonometric polynomials of degree <= 4, so sampling one period at
 ``N >= 9`` points and using the FFT is exact (no aliasing); the only error is floating-point
 round-off, estimated by repeating the computation with twice as many points
-(:attr:`FourthOrder.error`). An independent estimate, :func:`richardson_X4`, fits the exact
+(:attr:`FourthOrder.error`); :func:`fourth_order_exact` repeats it in exact rational
+arithmetic (SymPy) at rational points. An independent estimate, :func:`richardson_X4`, fits
+the exact
 time-marched ``X(eps)`` (:func:`magswim.gait.march_gait`) at several small ``eps``.
 
 Units: ``X2 = X/(eps^2 l)`` at leading order (same as :func:`magswim.analysis.theory.X_norm`),
