@@ -16,8 +16,7 @@ The products are trigonometric polynomials of degree <= 4, so sampling one perio
 round-off, estimated by repeating the computation with twice as many points
 (:attr:`FourthOrder.error`); :func:`fourth_order_exact` repeats it in exact rational
 arithmetic (SymPy) at rational points. An independent estimate, :func:`richardson_X4`, fits
-the exact
-time-marched ``X(eps)`` (:func:`magswim.gait.march_gait`) at several small ``eps``.
+the exact time-marched ``X(eps)`` (:func:`magswim.gait.march_gait`) at several small ``eps``.
 
 Units: ``X2 = X/(eps^2 l)`` at leading order (same as :func:`magswim.analysis.theory.X_norm`),
 ``X4`` is the coefficient of ``eps^4`` in units of ``l``; ``omega`` in ``1/t_m``.
