@@ -14,7 +14,7 @@ from magswim.errors import (
     SolverStatus,
     TransientNotSettledError,
 )
-from magswim.gait import GaitResult, march_gait
+from magswim.gait import GAIT_METHODS, GaitResult, march_gait, measure_gait, periodic_gait
 from magswim.model import CallableJoint, ChainModel, JointLaw, LinearSpring
 from magswim.parameters import (
     CustomField,
@@ -29,6 +29,7 @@ from magswim.solvers import Trajectory, simulate
 __version__ = "0.1.0"
 
 __all__ = [
+    "GAIT_METHODS",
     "CallableJoint",
     "ChainModel",
     "CustomField",
@@ -47,5 +48,7 @@ __all__ = [
     "dimensionless_groups",
     "drag_coefficient",
     "march_gait",
+    "measure_gait",
+    "periodic_gait",
     "simulate",
 ]
