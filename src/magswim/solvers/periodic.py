@@ -64,6 +64,9 @@ HARMONIC_LEVELS = (8, 12, 16, 24, 32, 48, 64)
 #: Angles beyond this [rad] mean the Newton iteration left the physical orbit: ``DIVERGED``.
 _DIVERGENCE_BOUND = 50.0
 
+#: Parameter points per block of the batched linear algebra.
+_BLOCK = 1024
+
 #: Integer codes of statuses, for arrays and files (index into this tuple).
 STATUS_CODES: tuple[SolverStatus, ...] = tuple(SolverStatus)
 
@@ -374,6 +377,23 @@ def _newton(dyn, a: np.ndarray, *, max_iter: int, tol: float):
     """Batched Newton iteration on the collocation equations. Returns node values, a status
     array (SUCCESS / NOT_CONVERGED / DIVERGED / NON_FINITE), iterations, residual, nfev."""
     P, m, n = a.shape
+    if P > _BLOCK:  # blocks keep the Newton matrices in cache (and memory bounded)
+        parts = [
+            _newton(
+                dyn.subset(np.arange(i, min(i + _BLOCK, P))),
+                a[i : i + _BLOCK],
+                max_iter=max_iter,
+                tol=tol,
+            )  # fmt: skip
+            for i in range(0, P, _BLOCK)
+        ]
+        return (
+            np.concatenate([q[0] for q in parts]),
+            np.concatenate([q[1] for q in parts]),
+            np.concatenate([q[2] for q in parts]),
+            np.concatenate([q[3] for q in parts]),
+            sum(q[4] for q in parts),
+        )
     s_nodes = 2 * np.pi * np.arange(m) / m
     d = fourier_diff_matrix(m)
     dn = np.kron(d, np.eye(n))
@@ -436,6 +456,13 @@ def _monodromy(jac_nodes: np.ndarray, omega: np.ndarray, n_steps: int) -> np.nda
     ``exp(h/2 (J1 + J2) + sqrt(3) h^2/12 [J2, J1])`` (exact for constant J: stable when stiff).
     """
     P, m, n, _ = jac_nodes.shape
+    if P > _BLOCK:
+        return np.concatenate(
+            [
+                _monodromy(jac_nodes[i : i + _BLOCK], omega[i : i + _BLOCK], n_steps)
+                for i in range(0, P, _BLOCK)
+            ]
+        )
     jh = np.fft.rfft(jac_nodes, axis=1) / m  # (P, K+1, n, n)
     kk = np.arange(jh.shape[1])
     w = np.where(kk == 0, 1.0, 2.0)
