@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -66,3 +68,30 @@ def sequence(name: str, value: Sequence[object] | np.ndarray, length: int) -> np
     if arr.ndim != 1 or arr.shape[0] != length:
         raise ParameterError(name, value, f"a sequence of {length} finite numbers")
     return arr
+
+
+def output_path(name: str, path: object, *, directory: bool = False) -> Path:
+    """Return ``path`` as a :class:`~pathlib.Path`, raising unless it can be written.
+
+    The nearest existing ancestor of the file (or of the directory, with ``directory=True``) must
+    be a writable directory, so missing parents can be created; an existing path must be a file
+    (a directory with ``directory=True``). Nothing is created.
+    """
+    if path is None or (isinstance(path, str) and not path.strip()):
+        raise ParameterError(name, path, "a non-empty path")
+    try:
+        p = Path(os.fspath(path))  # type: ignore[arg-type]
+    except TypeError:
+        raise ParameterError(name, path, "a file-system path") from None
+    if p.exists() and p.is_dir() != directory:
+        kind = "a directory" if directory else "a file path, not a directory"
+        raise ParameterError(name, str(path), kind)
+    anc = p if directory else p.parent
+    anc = anc.absolute()
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not anc.is_dir() or not os.access(anc, os.W_OK | os.X_OK):
+        raise ParameterError(
+            name, str(path), "a path in a writable directory", f"{anc} is not a writable directory"
+        )
+    return p

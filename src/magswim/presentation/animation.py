@@ -207,6 +207,10 @@ def write_animation(
         raise ParameterError("out", str(out), "a .gif path (no ffmpeg found for .mp4)")
     if not isinstance(fps, int | np.integer) or fps < 1:
         raise ParameterError("fps", fps, "an integer >= 1")
+    if not isinstance(dpi, int | np.integer) or dpi < 1:
+        raise ParameterError("dpi", dpi, "an integer >= 1")
+    check.output_path("out", out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     data, _ = animation_data(
         model,
         periods=periods,
@@ -217,7 +221,6 @@ def write_animation(
     fig, anim = build_animation(
         data, time_unit=time_unit, length_unit=length_unit, dpi=dpi, interval_ms=1000.0 / fps
     )
-    out.parent.mkdir(parents=True, exist_ok=True)
     writer = (
         animation.PillowWriter(fps=int(fps))
         if suffix == ".gif"

@@ -34,6 +34,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
+from magswim import _validation as check
+from magswim.errors import ParameterError
+
 #: Every panel of the paper that must be reproduced.
 PAPER_PANELS = ("1b", "1c", "2a", "2b", "2c", "3", "4")
 
@@ -627,7 +630,9 @@ def reproduce(
     """
     stream = sys.stdout if stream is None else stream
     steps = STEPS if steps is None else steps
-    out = Path(out)
+    out = check.output_path("out", out, directory=True)
+    if errata is not None and not Path(errata).is_file():
+        raise ParameterError("errata", str(errata), "an existing errata file (Markdown)")
     out.mkdir(parents=True, exist_ok=True)
     ctx = Context(out, quick, None if errata is None else Path(errata))
     start = time.perf_counter()

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from magswim import _validation as check
 from magswim.errors import ParameterError
 from magswim.presentation.commands._common import (
     add_swimmer_arguments,
@@ -71,6 +72,10 @@ def run(args: argparse.Namespace) -> int:
         ) from None
     if q0.shape != (4,) or not np.all(np.isfinite(q0)):
         raise ParameterError("--q0", args.q0, "four comma-separated finite numbers x,y,theta,phi")
+    stem = Path(args.out)
+    if stem.suffix in (".csv", ".png", ".pdf"):
+        stem = stem.with_suffix("")
+    check.output_path("--out", stem.with_suffix(".csv"))
     traj = simulate(
         prob.model,
         (0.0, t_end),
@@ -80,9 +85,6 @@ def run(args: argparse.Namespace) -> int:
         rtol=args.rtol,
         atol=args.atol,
     )
-    stem = Path(args.out)
-    if stem.suffix in (".csv", ".png", ".pdf"):
-        stem = stem.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
     csv = stem.with_suffix(".csv")
     data = np.column_stack([traj.t, traj.q])
