@@ -256,6 +256,10 @@ def simulate(
         raise ParameterError("method", method, f"one of {', '.join(METHODS)}")
     rtol = check.in_range("rtol", rtol, 1e-14, 1e-1)
     atol = check.positive("atol", atol)
+    if max_step != np.inf:
+        max_step = check.positive("max_step", max_step)
+    if max_nfev is not None and (not isinstance(max_nfev, int | np.integer) or max_nfev < 1):
+        raise ParameterError("max_nfev", max_nfev, "an integer >= 1 or None")
     if t_eval is None and n_eval is not None:
         if not isinstance(n_eval, int | np.integer) or n_eval < 2:
             raise ParameterError("n_eval", n_eval, "an integer >= 2")
@@ -264,6 +268,8 @@ def simulate(
         t_eval = check.finite_array("t_eval", t_eval)
         if t_eval.ndim != 1 or np.any(t_eval < t0) or np.any(t_eval > t1):
             raise ParameterError("t_eval", "array", f"a 1-D array of times in [{t0}, {t1}]")
+        if np.any(np.diff(t_eval) <= 0):
+            raise ParameterError("t_eval", "array", "strictly increasing times")
     y0 = initial_state(model, q0)
     traj = solve(
         model,
