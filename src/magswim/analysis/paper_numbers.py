@@ -185,14 +185,7 @@ def _stability_threshold(case: str) -> float:
 
     def growth(p: float) -> float:
         alpha, beta = (p, 0.0) if case == "I" else (0.0, p)
-        f = _angle_dynamics(alpha, beta)
-        h = 1e-6
-        jac = np.empty((2, 2))
-        for j in range(2):
-            e = np.zeros(2)
-            e[j] = h
-            jac[:, j] = (f(*e)[2:] - f(*(-e))[2:]) / (2 * h)
-        return float(np.max(np.linalg.eigvals(jac).real))
+        return _growth_rate(alpha, beta)
 
     return float(brentq(growth, -0.5, 0.5, xtol=1e-12))
 
@@ -201,17 +194,20 @@ def _eq5_alpha_min(beta: float) -> float:
     """Smallest stable ``alpha`` at given ``beta`` (bisection on the numerical eigenvalues)."""
     from scipy.optimize import brentq
 
-    def growth(alpha: float) -> float:
-        f = _angle_dynamics(alpha, beta)
-        h = 1e-6
-        jac = np.empty((2, 2))
-        for j in range(2):
-            e = np.zeros(2)
-            e[j] = h
-            jac[:, j] = (f(*e)[2:] - f(*(-e))[2:]) / (2 * h)
-        return float(np.max(np.linalg.eigvals(jac).real))
+    return float(brentq(lambda alpha: _growth_rate(alpha, beta), -15.0, 0.0, xtol=1e-12))
 
-    return float(brentq(growth, -15.0, 0.0, xtol=1e-12))
+
+def _growth_rate(alpha: float, beta: float) -> float:
+    """Largest real part of the eigenvalues of the model's linearised angle dynamics (central
+    differences of the numerical right-hand side at the straight state)."""
+    f = _angle_dynamics(alpha, beta)
+    h = 1e-6
+    jac = np.empty((2, 2))
+    for j in range(2):
+        e = np.zeros(2)
+        e[j] = h
+        jac[:, j] = (f(*e)[2:] - f(*(-e))[2:]) / (2 * h)
+    return float(np.max(np.linalg.eigvals(jac).real))
 
 
 # ---------------------------------------------------------------------- theory / designs

@@ -139,30 +139,32 @@ def _fill(value: np.ndarray, st: np.ndarray, where_unstable: float | None) -> np
     return _out(value)
 
 
-def V_norm(  # noqa: N802
-    omega: ArrayLike, alpha: ArrayLike, beta: ArrayLike, *, where_unstable: float | None = None
-) -> np.ndarray | float:
-    """Leading-order mean speed ``V/(eps^2 l/t_m) = omega^2 (1 - beta) D/Psi`` (eq. 8)."""
+def _response(
+    omega: ArrayLike, alpha: ArrayLike, beta: ArrayLike, where_unstable: float | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(omega, st, (1 - beta) D/Psi)``: the factor shared by ``X`` and ``V`` in eq. (8)."""
     w = _omega(omega)
     a, b = _params(alpha, beta)
     st = _stable_mask(a, b, where_unstable)
     det = a + 16 * b + a * b
     tr = a + 5 * b + 5
-    val = w**2 * (1 - b) * det / ((w**2 - det) ** 2 + w**2 * tr**2)
-    return _fill(val, st, where_unstable)
+    return w, st, (1 - b) * det / ((w**2 - det) ** 2 + w**2 * tr**2)
+
+
+def V_norm(  # noqa: N802
+    omega: ArrayLike, alpha: ArrayLike, beta: ArrayLike, *, where_unstable: float | None = None
+) -> np.ndarray | float:
+    """Leading-order mean speed ``V/(eps^2 l/t_m) = omega^2 (1 - beta) D/Psi`` (eq. 8)."""
+    w, st, factor = _response(omega, alpha, beta, where_unstable)
+    return _fill(w**2 * factor, st, where_unstable)
 
 
 def X_norm(  # noqa: N802
     omega: ArrayLike, alpha: ArrayLike, beta: ArrayLike, *, where_unstable: float | None = None
 ) -> np.ndarray | float:
     """Leading-order displacement per cycle ``X/(eps^2 l) = 2 pi omega (1 - beta) D/Psi``."""
-    w = _omega(omega)
-    a, b = _params(alpha, beta)
-    st = _stable_mask(a, b, where_unstable)
-    det = a + 16 * b + a * b
-    tr = a + 5 * b + 5
-    val = 2 * np.pi * w * (1 - b) * det / ((w**2 - det) ** 2 + w**2 * tr**2)
-    return _fill(val, st, where_unstable)
+    w, st, factor = _response(omega, alpha, beta, where_unstable)
+    return _fill(2 * np.pi * w * factor, st, where_unstable)
 
 
 def omega_v(
