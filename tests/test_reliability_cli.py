@@ -122,9 +122,7 @@ CASES = [
     ("sweep-workers-text", _sweep("--workers", "two"), "--workers"),
     ("sweep-out-missing", ["sweep", "--alpha", "1", "--omega", "1"], "--out"),
     # --- sweep: files
-    # the message names the path; analysis/sweep.py does not yet say "writable" here (its check
-    # tests parent.exists(), not is_dir(), so root passes it and the write fails with EACCES)
-    ("sweep-out-unwritable", _sweep(out="{file}/s.nc"), "s.nc"),
+    ("sweep-out-unwritable", _sweep(out="{file}/s.nc"), "writable"),
     ("sweep-resume-missing", _sweep("--resume", out="{tmp}/none.nc"), "resume"),
     ("sweep-resume-corrupt", _sweep("--resume", out="{corrupt}"), "corrupt"),
     ("sweep-resume-other", _sweep("--alpha", "2", "--resume", out="{sweep}"), "another sweep"),

@@ -452,7 +452,7 @@ def sweep(
     if path is not None:
         if path.is_dir():
             raise ParameterError("out", str(path), "a file path, not a directory")
-        if not path.parent.exists() or not os.access(path.parent, os.W_OK):
+        if not path.parent.is_dir() or not os.access(path.parent, os.W_OK | os.X_OK):
             raise ParameterError("out", str(path), "a path in an existing, writable directory")
     if resume:
         if path is None:
