@@ -24,7 +24,7 @@ import csv
 import importlib
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from importlib import resources
 
 from magswim.errors import ParameterError
@@ -225,6 +225,10 @@ class ComparisonRow:
     X_fraction: str = ""
     V_fraction: str = ""
 
+    def cells(self) -> tuple[str, ...]:
+        """The row's cells in the order of :attr:`ComparisonTable.HEADER`."""
+        return tuple(getattr(self, f.name) for f in fields(self))
+
 
 @dataclass(frozen=True)
 class ComparisonTable:
@@ -295,18 +299,7 @@ class ComparisonTable:
         """The table as GitHub-flavoured Markdown."""
         lines = ["| " + " | ".join(self.HEADER) + " |", "|" + " --- |" * len(self.HEADER)]
         for r in self.rows():
-            cells = (
-                r.name,
-                r.L,
-                r.eps,
-                r.X_star_norm,
-                r.f_x,
-                r.V_star_norm,
-                r.f_v,
-                r.X_fraction,
-                r.V_fraction,
-            )
-            lines.append("| " + " | ".join(cells) + " |")
+            lines.append("| " + " | ".join(r.cells()) + " |")
         if self.missing:
             lines.append("")
             lines.append(f"**Model row missing:** {self.missing}")
@@ -316,18 +309,7 @@ class ComparisonTable:
         """Rows as dictionaries keyed by :attr:`HEADER`."""
         recs = []
         for r in self.rows():
-            cells = (
-                r.name,
-                r.L,
-                r.eps,
-                r.X_star_norm,
-                r.f_x,
-                r.V_star_norm,
-                r.f_v,
-                r.X_fraction,
-                r.V_fraction,
-            )
-            recs.append(dict(zip(self.HEADER, cells, strict=True)))
+            recs.append(dict(zip(self.HEADER, r.cells(), strict=True)))
         return recs
 
 
