@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
+import markdown
+
 from magswim import _validation as check
 from magswim.errors import ParameterError
 
@@ -463,114 +465,11 @@ def build_markdown(ctx: Context, total_seconds: float) -> str:
     return "\n".join(lines)
 
 
-_INLINE = [
-    (re.compile(r"`([^`]+)`"), r"<code>\1</code>"),
-    (re.compile(r"\*\*([^*]+)\*\*"), r"<strong>\1</strong>"),
-    (re.compile(r"!\[([^\]]*)\]\(([^)\s]+)\)"), r'<img src="\2" alt="\1">'),
-    (re.compile(r"\[([^\]]+)\]\(([^)\s]+)\)"), r'<a href="\2">\1</a>'),
-]
-
-
-def _inline(text: str) -> str:
-    # Code spans first, protected from the other rules.
-    parts = re.split(r"(`[^`]+`)", text)
-    out = []
-    for part in parts:
-        if part.startswith("`") and part.endswith("`") and len(part) > 1:
-            out.append(f"<code>{html.escape(part[1:-1])}</code>")
-            continue
-        s = html.escape(part, quote=False)
-        for pat, rep in _INLINE[1:]:
-            s = pat.sub(rep, s)
-        out.append(s)
-    return "".join(out)
-
-
 def markdown_to_html(text: str, title: str = "magswim report") -> str:
-    """A small Markdown-to-HTML converter for the subset the report uses: headings, paragraphs,
-    lists, pipe tables, fenced and indented code, images, links, bold and code spans."""
-    lines = text.splitlines()
-    out: list[str] = []
-    i = 0
-    para: list[str] = []
-
-    def flush() -> None:
-        if para:
-            out.append("<p>" + _inline(" ".join(para)) + "</p>")
-            para.clear()
-
-    while i < len(lines):
-        line = lines[i]
-        if line.startswith("```"):
-            flush()
-            i += 1
-            code = []
-            while i < len(lines) and not lines[i].startswith("```"):
-                code.append(lines[i])
-                i += 1
-            out.append("<pre><code>" + html.escape("\n".join(code)) + "</code></pre>")
-            i += 1
-            continue
-        m = re.match(r"^(#{1,6}) (.*)$", line)
-        if m:
-            flush()
-            n = len(m.group(1))
-            out.append(f"<h{n}>{_inline(m.group(2))}</h{n}>")
-            i += 1
-            continue
-        if line.startswith("|"):
-            flush()
-            rows = []
-            while i < len(lines) and lines[i].startswith("|"):
-                cells = re.split(r"(?<!\\)\|", lines[i].strip())[1:-1]
-                rows.append([c.strip().replace("\\|", "|") for c in cells])
-                i += 1
-            out.append("<table>")
-            for k, row in enumerate(rows):
-                if k == 1 and all(re.fullmatch(r":?-{3,}:?", c) for c in row):
-                    continue
-                tag = "th" if k == 0 else "td"
-                out.append("<tr>" + "".join(f"<{tag}>{_inline(c)}</{tag}>" for c in row) + "</tr>")
-            out.append("</table>")
-            continue
-        if re.match(r"^\s*[-*] ", line):
-            flush()
-            out.append("<ul>")
-            while i < len(lines) and re.match(r"^\s*[-*] ", lines[i]):
-                item = re.sub(r"^\s*[-*] ", "", lines[i])
-                i += 1
-                while i < len(lines) and lines[i].startswith("  ") and lines[i].strip():
-                    item += " " + lines[i].strip()
-                    i += 1
-                out.append(f"<li>{_inline(item)}</li>")
-            out.append("</ul>")
-            continue
-        if re.match(r"^\d+\. ", line):
-            flush()
-            out.append("<ol>")
-            while i < len(lines) and re.match(r"^\d+\. ", lines[i]):
-                item = re.sub(r"^\d+\. ", "", lines[i])
-                i += 1
-                while i < len(lines) and lines[i].startswith("  ") and lines[i].strip():
-                    item += " " + lines[i].strip()
-                    i += 1
-                out.append(f"<li>{_inline(item)}</li>")
-            out.append("</ol>")
-            continue
-        if line.startswith("    ") and not para:
-            code = []
-            while i < len(lines) and (lines[i].startswith("    ") or not lines[i].strip()):
-                code.append(lines[i][4:])
-                i += 1
-            out.append("<pre><code>" + html.escape("\n".join(code).rstrip()) + "</code></pre>")
-            continue
-        if not line.strip():
-            flush()
-        else:
-            para.append(line.strip())
-        i += 1
-    flush()
-    body = "\n".join(out)
+    """A standalone HTML page from the report's Markdown (python-markdown, with tables and
+    fenced code). Pipes escaped for GitHub tables (``\\|``) are shown as ``|``."""
+    body = markdown.markdown(text, extensions=["tables", "fenced_code"], output_format="html")
+    body = body.replace("\\|", "|")
     css = (
         "body{font-family:system-ui,sans-serif;max-width:60em;margin:2em auto;padding:0 1em;"
         "line-height:1.45}img{max-width:100%;border:1px solid #ddd}table{border-collapse:"
