@@ -29,6 +29,7 @@ from magswim.model import CallableJoint, ChainModel, JointLaw, LinearSpring, Pre
 from magswim.parameters import (
     CustomField,
     DimensionlessGroups,
+    FourierField,
     OscillatingField,
     Swimmer,
     dimensionless_groups,
@@ -83,6 +84,7 @@ __all__ = [
     "CallableJoint",
     "ChainModel",
     "CustomField",
+    "FourierField",
     "DimensionlessGroups",
     "DisplacementBound",
     "GaitResult",

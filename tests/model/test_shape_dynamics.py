@@ -46,3 +46,29 @@ def test_straight_state_jacobian_is_eq4():
     eigs, jac = straight_state_eigenvalues(dyn)
     np.testing.assert_allclose(jac, linear_matrix(alpha=alpha, beta=beta), atol=1e-5)
     assert eigs.shape == (3, 2)
+
+
+# ---------------------------------------------------------------- Fourier-series fields
+def test_fourier_waveform_closed_form_agrees_with_generic_core_and_paper_field():
+    from magswim.model.shape_dynamics import GenericShapeDynamics, shape_dynamics
+    from magswim.parameters.field import FourierField
+
+    field = FourierField(1.0, 1.3, by_sin=[0.3, 0.1], by_cos=[0.0, 0.05], bx_cos=[0.0, 0.08])
+    model = ChainModel.dimensionless(alpha=4.0, beta=0.3, field=field)
+    fast = shape_dynamics(model)
+    generic = GenericShapeDynamics(model)
+    rng = np.random.default_rng(3)
+    s = rng.uniform(0, 2 * np.pi, (1, 9))
+    a = rng.normal(0, 0.5, (1, 9, 2))
+    # two independent derivations of the same velocities (closed form vs the generic core)
+    for u, v in zip(fast.evaluate(s, a), generic.evaluate(s, a), strict=True):
+        np.testing.assert_allclose(u, v, rtol=1e-11, atol=1e-13)
+    # the paper's field written as a one-harmonic series is the default closed form exactly
+    paper = ChainModel.dimensionless(alpha=4.0, beta=0.3, eps=0.4, omega=1.3)
+    as_series = ChainModel.dimensionless(
+        alpha=4.0, beta=0.3, field=FourierField(1.0, 1.3, by_sin=[0.4])
+    )
+    for u, v in zip(
+        shape_dynamics(paper).evaluate(s, a), shape_dynamics(as_series).evaluate(s, a), strict=True
+    ):
+        np.testing.assert_allclose(u, v, rtol=1e-14, atol=1e-15)

@@ -46,3 +46,45 @@ def test_custom_field_checks_shape():
     bad = CustomField(lambda t: np.zeros(3))
     with pytest.raises(ParameterError, match="function"):
         bad.B(np.zeros(5))
+
+
+# ---------------------------------------------------------------- Fourier fields
+def test_fourier_field_reproduces_the_paper_field_and_its_phase():
+    from magswim.parameters.field import FourierField
+
+    t = np.linspace(0.0, 7.0, 41)
+    paper = OscillatingField(2.0, 0.4, 3.0, phase=0.7)
+    fourier = FourierField.from_oscillating(paper)
+    # the same trigonometric identity evaluated two ways: equal to rounding
+    np.testing.assert_allclose(fourier.B(t), paper.B(t), rtol=0, atol=1e-14)
+    assert fourier.harmonics == 1 and fourier.eps == pytest.approx(0.4, rel=1e-15)
+
+
+def test_fourier_field_rotating_has_constant_magnitude_and_batches_broadcast():
+    from magswim.parameters.field import FourierField
+
+    t = np.linspace(0.0, 5.0, 17)
+    rot = FourierField.rotating("5 mT", 2.0)
+    np.testing.assert_allclose(np.linalg.norm(rot.B(t), axis=-1), 5e-3, rtol=1e-14)
+    batch = FourierField(1.0, [1.0, 2.0], by_sin=[[0.4], [0.2]], bx_cos=[0.0, 0.1])
+    assert batch.batch_shape == (2,) and batch.harmonics == 2
+    # each member of the batch is the single waveform with its own coefficients
+    one = FourierField(1.0, 2.0, by_sin=[0.2], bx_cos=[0.0, 0.1])
+    np.testing.assert_allclose(batch.B(0.3)[1], one.B(0.3), rtol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"b_x": 0.0},
+        {"omega": -1.0},
+        {"by_sin": [float("nan")]},
+        {"by_sin": "abc"},
+        {"by_sin": [[0.1], [0.2]], "bx_cos": [[0.1], [0.2], [0.3]]},
+    ],
+)
+def test_fourier_field_rejects_bad_input(kwargs):
+    from magswim.parameters.field import FourierField
+
+    with pytest.raises(ValueError):
+        FourierField(**kwargs)

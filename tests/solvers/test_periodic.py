@@ -218,3 +218,21 @@ def test_zero_amplitude_gives_zero_drift():
     orb = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.0, omega=1.0))
     assert orb.status is SolverStatus.SUCCESS
     assert orb.X == 0.0
+
+
+def test_fourier_field_orbit_matches_time_marching_single_and_batched():
+    from magswim import FourierField, march_gait
+
+    by_sin = [[0.3, 0.1], [0.2, 0.2]]
+    bx_cos = [[0.0, 0.05], [0.1, 0.0]]
+    batch = FourierField(1.0, np.sqrt(5.0), by_sin=by_sin, bx_cos=bx_cos)
+    orbit = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.0, field=batch))
+    assert all(s.ok for s in orbit.status)
+    for i in range(2):
+        one = FourierField(1.0, np.sqrt(5.0), by_sin=by_sin[i], bx_cos=bx_cos[i])
+        model = ChainModel.dimensionless(alpha=5.0, beta=0.0, field=one)
+        # an independent method (time-marching with the generic core and the field's B(t)):
+        # its settled transient is accurate to ~1e-9 relative
+        np.testing.assert_allclose(orbit.X[i], march_gait(model).X, rtol=1e-8)
+        # the batch and the single-point solve are the same computation
+        np.testing.assert_allclose(orbit.X[i], periodic_orbit(model).X, rtol=1e-12)

@@ -16,7 +16,7 @@ from magswim import _validation as check
 from magswim.errors import ParameterError
 from magswim.model import equations as eq
 from magswim.model.joints import JointLaw, LinearSpring
-from magswim.parameters.field import Field, OscillatingField
+from magswim.parameters.field import Field, FourierField, OscillatingField
 from magswim.parameters.swimmer import Swimmer
 
 
@@ -120,9 +120,10 @@ class ChainModel:
         *,
         alpha: np.ndarray | float,
         beta: np.ndarray | float,
-        eps: np.ndarray | float,
-        omega: np.ndarray | float,
+        eps: np.ndarray | float | None = None,
+        omega: np.ndarray | float | None = None,
         drag_ratio: float = 2.0,
+        field: FourierField | None = None,
     ) -> ChainModel:
         """Two-link model in magswim's dimensionless units (``l = t_m = b_x = h2 = 1``).
 
@@ -130,6 +131,11 @@ class ChainModel:
         the model's ``batch_shape`` and a state array must then have shape
         ``batch_shape + (4,)``. A batched model has no single :class:`Swimmer`
         (``swimmer is None``); its per-point parameters are in ``dimensionless_parameters``.
+
+        Instead of the paper's field (``eps``, ``omega``), ``field`` may give any
+        :class:`~magswim.parameters.field.FourierField` with ``b_x = 1`` (its coefficients may
+        carry a batch shape that broadcasts with ``alpha`` and ``beta``); ``eps`` in
+        ``dimensionless_parameters`` is then the field's equivalent amplitude ``field.eps``.
 
         Examples
         --------
@@ -140,6 +146,10 @@ class ChainModel:
         >>> ChainModel.dimensionless(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=1.0).batch_shape
         (2,)
         """
+        if field is not None:
+            return cls._dimensionless_fourier(alpha, beta, field, drag_ratio)
+        if eps is None or omega is None:
+            raise ParameterError("eps, omega", (eps, omega), "both given (or a field)")
         alpha = check.finite_array("alpha", alpha)
         beta = check.finite_array("beta", beta)
         eps = check.finite_array("eps", eps)
@@ -165,6 +175,40 @@ class ChainModel:
                 linear_stiffness=(alpha / 16.0)[..., None],
                 batch_shape=shape,
             )
+        model.dimensionless_parameters = dict(alpha=alpha, beta=beta, eps=eps, omega=omega)
+        return model
+
+    @classmethod
+    def _dimensionless_fourier(
+        cls, alpha: object, beta: object, field: FourierField, drag_ratio: float
+    ) -> ChainModel:
+        if not isinstance(field, FourierField):
+            raise ParameterError("field", field, "a magswim FourierField")
+        if field.b_x != 1.0:
+            raise ParameterError("field.b_x", field.b_x, "1 (the dimensionless unit of field)")
+        alpha = check.finite_array("alpha", alpha)
+        beta = check.finite_array("beta", beta)
+        drag_ratio = check.positive("drag_ratio", drag_ratio)
+        shape = np.broadcast_shapes(alpha.shape, beta.shape, field.batch_shape)
+        alpha, beta = np.broadcast_to(alpha, shape), np.broadcast_to(beta, shape)
+        if shape == ():
+            swimmer = Swimmer.from_dimensionless(float(alpha), float(beta), drag_ratio=drag_ratio)
+            model = cls(swimmer, field)
+        else:
+            model = cls.__new__(cls)
+            model._bind(
+                swimmer=None,
+                field=field,
+                joints=(),
+                lengths=np.ones(shape + (2,)),
+                magnetizations=np.stack([beta, np.ones(shape)], axis=-1),
+                c_t=np.full(shape, 0.75),
+                c_n=np.full(shape, 0.75 * drag_ratio),
+                linear_stiffness=(alpha / 16.0)[..., None],
+                batch_shape=shape,
+            )
+        eps = np.broadcast_to(field.eps, shape)
+        omega = np.broadcast_to(field.omega, shape)
         model.dimensionless_parameters = dict(alpha=alpha, beta=beta, eps=eps, omega=omega)
         return model
 

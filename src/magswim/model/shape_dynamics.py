@@ -22,7 +22,7 @@ from magswim._numerics import jacobian
 from magswim.errors import NumericalError, ParameterError
 from magswim.model import equations as eq
 from magswim.model.chain import ChainModel
-from magswim.parameters.field import OscillatingField
+from magswim.parameters.field import FourierField, OscillatingField
 
 
 class TwoLinkShapeDynamics:
@@ -44,18 +44,38 @@ class TwoLinkShapeDynamics:
 
     n = 2
 
-    def __init__(self, **params: np.ndarray) -> None:
-        names = ("l1", "l2", "c_t", "c_n", "h1", "h2", "k", "b_x", "eps", "omega")
-        arrs = np.broadcast_arrays(*[np.asarray(params[k], dtype=float).ravel() for k in names])
-        self.p = dict(zip(names, arrs, strict=True))
+    #: Names of the per-point parameters (each a 1-D array of length ``P``).
+    names = ("l1", "l2", "c_t", "c_n", "h1", "h2", "k", "b_x", "eps", "omega")
+
+    def __init__(self, wave: dict[str, np.ndarray] | None = None, **params: np.ndarray) -> None:
+        arrs = np.broadcast_arrays(
+            *[np.asarray(params[k], dtype=float).ravel() for k in self.names]
+        )
+        self.p = dict(zip(self.names, arrs, strict=True))
         self.omega = self.p["omega"]
         self.size = self.omega.size
+        self.wave = None if wave is None else _wave_arrays(wave, self.size)
 
     def subset(self, idx: np.ndarray) -> TwoLinkShapeDynamics:
-        return TwoLinkShapeDynamics(**{k: v[idx] for k, v in self.p.items()})
+        wave = None if self.wave is None else {k: v[idx] for k, v in self.wave.items()}
+        return TwoLinkShapeDynamics(wave, **{k: v[idx] for k, v in self.p.items()})
 
     def with_eps(self, eps: np.ndarray) -> TwoLinkShapeDynamics:
-        return TwoLinkShapeDynamics(**{**self.p, "eps": eps})
+        return TwoLinkShapeDynamics(self.wave, **{**self.p, "eps": eps})
+
+    def field_at(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Field components ``b_x(s), b_y(s)`` (P, M) at phases ``s`` (P, M).
+
+        The paper's field ``b_x (1, eps sin s)`` by default; with a waveform (``wave``: means
+        ``bx0, by0`` (P,) and unit-amplitude coefficients ``wxc, wxs, wyc, wys`` (P, H)) it is
+        ``b_x (bx0 + eps sum_n (wxc_n cos ns + wxs_n sin ns), by0 + eps sum_n (...))``: ``eps``
+        scales the whole oscillating part (so continuation in ``eps`` works for any waveform)."""
+        return _field_components(self.p, self.wave, s)
+
+    def mean_field(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mean field components ``(b_x, b_y)`` per point (P,): the constant field of the
+        straight-state test."""
+        return _mean_field(self.p, self.wave)
 
     def _geometry(self, a: np.ndarray) -> tuple[np.ndarray, ...]:
         """Schur complement ``S`` (entries ``stt, stp, spp``), ``W = Rpp^-1 Rpa`` (``wxt, wxp,
@@ -94,11 +114,18 @@ class TwoLinkShapeDynamics:
     def evaluate(self, s: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Shape rates ``adot`` (P, M, 2) and lab velocities ``xdot, ydot`` (P, M) at phases
         ``s = omega t`` (P, M) and shape states ``a`` (P, M, 2)."""
+        bx, by = self.field_at(s)
+        return self.evaluate_with_field(a, bx, by)
+
+    def evaluate_with_field(
+        self, a: np.ndarray, bx: np.ndarray, by: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """As :meth:`evaluate`, in a given field: ``bx, by`` (P, M) at the states ``a`` (P, M, 2).
+        The shape rates are affine in the field (linear plus the spring term), which is what the
+        sensitivities with respect to waveform coefficients use."""
         p = {k: v[:, None] for k, v in self.p.items()}
         stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn = self._geometry(a)
         ph = a[..., 1]
-        bx = p["b_x"]
-        by = bx * p["eps"] * np.sin(s)
         bbx = cth * bx + sth * by  # field in link 1's body frame
         bby = -sth * bx + cth * by
         tau1 = p["h1"] * bby
@@ -129,6 +156,63 @@ class TwoLinkShapeDynamics:
         return gx, gy
 
 
+def _field_components(
+    p: dict[str, np.ndarray], wave: dict[str, np.ndarray] | None, s: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``b_x(s), b_y(s)`` (P, M) of per-point parameters ``p`` and waveform ``wave`` (or the
+    paper's field when ``wave`` is ``None``); see :meth:`TwoLinkShapeDynamics.field_at`."""
+    bx = p["b_x"][:, None]
+    if wave is None:
+        return np.broadcast_to(bx, s.shape), bx * p["eps"][:, None] * np.sin(s)
+    n = np.arange(1, wave["wxc"].shape[1] + 1)
+    ns = s[..., None] * n
+    c, sn = np.cos(ns), np.sin(ns)
+    e = p["eps"][:, None]
+    ox = np.sum(wave["wxc"][:, None] * c + wave["wxs"][:, None] * sn, axis=-1)
+    oy = np.sum(wave["wyc"][:, None] * c + wave["wys"][:, None] * sn, axis=-1)
+    return bx * (wave["bx0"][:, None] + e * ox), bx * (wave["by0"][:, None] + e * oy)
+
+
+def _mean_field(
+    p: dict[str, np.ndarray], wave: dict[str, np.ndarray] | None
+) -> tuple[np.ndarray, np.ndarray]:
+    bx = p["b_x"]
+    if wave is None:
+        return bx, np.zeros_like(bx)
+    return bx * wave["bx0"], bx * wave["by0"]
+
+
+def _wave_arrays(wave: dict[str, np.ndarray], size: int) -> dict[str, np.ndarray]:
+    """Waveform arrays broadcast to ``size`` points: means (P,), coefficients (P, H)."""
+    out = {k: np.broadcast_to(np.asarray(wave[k], dtype=float), (size,)) for k in ("bx0", "by0")}
+    coef = [np.atleast_1d(np.asarray(wave[k], dtype=float)) for k in ("wxc", "wxs", "wyc", "wys")]
+    h = max(c.shape[-1] for c in coef)
+    for k, c in zip(("wxc", "wxs", "wyc", "wys"), coef, strict=True):
+        c = np.concatenate([c, np.zeros(c.shape[:-1] + (h - c.shape[-1],))], axis=-1)
+        out[k] = np.broadcast_to(c.reshape(-1, h) if c.ndim > 1 else c, (size, h))
+    return out
+
+
+def fourier_wave(field: FourierField, shape: tuple[int, ...]) -> tuple[np.ndarray, dict]:
+    """``eps`` (the field's equivalent amplitude, flat over ``shape``) and the unit-amplitude
+    waveform arrays of a :class:`FourierField` for :class:`TwoLinkShapeDynamics`."""
+    size = int(np.prod(shape)) if shape else 1
+    eps = np.broadcast_to(np.asarray(field.eps, dtype=float), shape).ravel()
+    scale = np.where(eps > 0, eps, 1.0)
+
+    def flat(v: np.ndarray) -> np.ndarray:
+        v = np.broadcast_to(v, shape + v.shape[len(field.batch_shape) :])
+        return v.reshape((size,) + v.shape[len(shape) :])
+
+    wave = {
+        "bx0": flat(np.asarray(field.bx_mean, dtype=float)),
+        "by0": flat(np.asarray(field.by_mean, dtype=float)),
+    }
+    for key, name in zip(("wxc", "wxs", "wyc", "wys"), FourierField._names, strict=True):
+        wave[key] = flat(np.asarray(getattr(field, name))) / scale[:, None]
+    return eps, wave
+
+
 class GenericShapeDynamics:
     """Shape dynamics from the generic N-link core (:func:`magswim.model.equations.velocities`).
 
@@ -141,8 +225,10 @@ class GenericShapeDynamics:
         model: ChainModel | None = None,
         *,
         params: dict[str, np.ndarray] | None = None,
+        wave: dict[str, np.ndarray] | None = None,
     ) -> None:
         self.model = model
+        self.wave = None
         if model is not None:
             period = model.period
             self.n = model.n_links
@@ -155,28 +241,52 @@ class GenericShapeDynamics:
             self.n = 2
             self.omega = self.params["omega"]
             self.size = self.omega.size
+            self.wave = None if wave is None else _wave_arrays(wave, self.size)
 
     def subset(self, idx: np.ndarray) -> GenericShapeDynamics:
         if self.model is not None:
             return self
-        return GenericShapeDynamics(params={k: v[idx] for k, v in self.params.items()})
+        wave = None if self.wave is None else {k: v[idx] for k, v in self.wave.items()}
+        return GenericShapeDynamics(params={k: v[idx] for k, v in self.params.items()}, wave=wave)
 
     def with_eps(self, eps: np.ndarray) -> GenericShapeDynamics:
         if self.model is not None:
             raise NumericalError("eps continuation needs a parameter batch")
-        return GenericShapeDynamics(params={**self.params, "eps": eps})
+        return GenericShapeDynamics(params={**self.params, "eps": eps}, wave=self.wave)
+
+    def mean_field(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Mean field ``(b_x, b_y)`` per point (P,) when the field is the paper's or a
+        :class:`FourierField` (the constant field of the straight-state test); else ``None``."""
+        if self.model is None:
+            return _mean_field(self.params, self.wave)
+        f = self.model.field
+        if isinstance(f, OscillatingField) and f.phase == 0.0 and f.rotation == 0.0:
+            return np.array([f.b_x]), np.array([0.0])
+        if isinstance(f, FourierField) and not f.batch_shape:
+            return np.array([f.b_x * float(f.bx_mean)]), np.array([f.b_x * float(f.by_mean)])
+        return None
 
     def evaluate(self, s: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        q = np.concatenate([np.zeros(a.shape[:-1] + (2,)), a], axis=-1)
+        if self.model is not None:
+            B = self.model.B(s / self.omega[:, None])
+        else:
+            B = np.stack(_field_components(self.params, self.wave, s), axis=-1)
+        return self._velocities(a, B)
+
+    def evaluate_with_field(
+        self, a: np.ndarray, bx: np.ndarray, by: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """As :meth:`evaluate`, in a given field ``bx, by`` (P, M)."""
+        bx, by = np.broadcast_arrays(bx, by)
+        return self._velocities(a, np.stack([bx, by], axis=-1))
+
+    def _velocities(self, a: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, ...]:
+        q = np.concatenate([np.zeros(a.shape[:-1] + (2,), dtype=a.dtype), a], axis=-1)
         if self.model is not None:
             m = self.model
-            t = s / self.omega[:, None]
-            B = m.B(t)
             qd = eq.velocities(q, B, m.lengths, m.magnetizations, m.c_t, m.c_n, m.joint_torques(q))
         else:
             p = {k: v[:, None] for k, v in self.params.items()}
-            by = p["b_x"] * p["eps"] * np.sin(s)
-            B = np.stack([np.broadcast_to(p["b_x"], by.shape), by], axis=-1)
             lengths = np.stack(np.broadcast_arrays(p["l1"], p["l2"]), axis=-1)
             mags = np.stack(np.broadcast_arrays(p["h1"], p["h2"]), axis=-1)
             jt = (-p["k"] * a[..., 1])[..., None]
@@ -201,6 +311,12 @@ def shape_dynamics(model: ChainModel, *, fast: bool = True):
         f = model.field
         lengths = np.broadcast_to(model.lengths, model.batch_shape + (2,))
         mags = np.broadcast_to(model.magnetizations, model.batch_shape + (2,))
+        wave = None
+        if isinstance(f, FourierField):
+            eps, wave = fourier_wave(f, model.batch_shape)
+            eps = eps.reshape(model.batch_shape)
+        else:
+            eps = np.broadcast_to(f.eps, model.batch_shape)
         params = dict(
             l1=lengths[..., 0],
             l2=lengths[..., 1],
@@ -210,52 +326,50 @@ def shape_dynamics(model: ChainModel, *, fast: bool = True):
             h2=mags[..., 1],
             k=np.broadcast_to(model.linear_stiffness[..., 0], model.batch_shape),
             b_x=np.ones(model.batch_shape),
-            eps=np.broadcast_to(f.eps, model.batch_shape),
+            eps=eps,
             omega=np.broadcast_to(f.omega, model.batch_shape),
         )
         if fast:
-            return TwoLinkShapeDynamics(**params)
-        return GenericShapeDynamics(params=params)
+            return TwoLinkShapeDynamics(wave, **params)
+        return GenericShapeDynamics(params=params, wave=wave)
     f = model.field
-    if (
-        fast
-        and model.n_links == 2
-        and model.linear_stiffness is not None
-        and isinstance(f, OscillatingField)
-        and f.phase == 0.0
-        and f.rotation == 0.0
-    ):
-        return TwoLinkShapeDynamics(
-            l1=model.lengths[0],
-            l2=model.lengths[1],
-            c_t=model.c_t,
-            c_n=model.c_n,
-            h1=model.magnetizations[0],
-            h2=model.magnetizations[1],
-            k=model.linear_stiffness[0],
-            b_x=f.b_x,
-            eps=f.eps,
-            omega=f.omega,
-        )
+    two_link = fast and model.n_links == 2 and model.linear_stiffness is not None
+    common = dict(
+        l1=model.lengths[0],
+        l2=model.lengths[1],
+        c_t=model.c_t,
+        c_n=model.c_n,
+        h1=model.magnetizations[0],
+        h2=model.magnetizations[1],
+        k=model.linear_stiffness[0] if model.linear_stiffness is not None else 0.0,
+    )
+    if two_link and isinstance(f, OscillatingField) and f.phase == 0.0 and f.rotation == 0.0:
+        return TwoLinkShapeDynamics(**common, b_x=f.b_x, eps=f.eps, omega=f.omega)
+    if two_link and isinstance(f, FourierField):
+        eps, wave = fourier_wave(f, ())
+        return TwoLinkShapeDynamics(wave, **common, b_x=f.b_x, eps=eps, omega=f.omega)
     return GenericShapeDynamics(model)
 
 
 def straight_state_jacobian(dyn, a_ref: np.ndarray | None = None) -> np.ndarray:  # noqa: ANN001
     """Jacobian ``df/da`` (P, n, n) at the straight state ``a_ref`` (P, n; zeros by default) in
-    the constant field ``B = (b_x, 0)``. For the closed-form two-link dynamics it is taken by
-    complex-step differentiation, exact to rounding however stiff the joint (``alpha = 1e12``
-    has entries ``1e12`` and a slow eigenvalue ``-1``, which forward differences lose)."""
+    the constant mean field (``B = (b_x, 0)`` for the paper's field). For the closed-form two-link
+    dynamics it is taken by complex-step differentiation, exact to rounding however stiff the
+    joint (``alpha = 1e12`` has entries ``1e12`` and a slow eigenvalue ``-1``, which forward
+    differences lose)."""
     a0 = np.zeros((dyn.size, 1, dyn.n)) if a_ref is None else np.asarray(a_ref)[:, None, :]
-    s0 = np.zeros((dyn.size, 1))
+    bx, by = (np.asarray(v, dtype=float)[:, None] for v in dyn.mean_field())
     if isinstance(dyn, TwoLinkShapeDynamics):
         h = 1e-30
         cols = []
         for j in range(dyn.n):
             z = a0.astype(complex)
             z[..., j] += 1j * h
-            cols.append(dyn.evaluate(s0, z)[0].imag / h)
+            cols.append(dyn.evaluate_with_field(z, bx, by)[0].imag / h)
         return np.stack(cols, axis=-1)[:, 0]
-    return shape_jacobian(dyn, s0, a0)[3][:, 0]
+    f0 = dyn.evaluate_with_field(a0, bx, by)[0]
+    jac = jacobian(lambda z: dyn.evaluate_with_field(z, bx, by)[0], a0, scheme="forward", f0=f0)
+    return jac[:, 0]
 
 
 def straight_state_eigenvalues(  # noqa: ANN201
@@ -263,13 +377,16 @@ def straight_state_eigenvalues(  # noqa: ANN201
     a_ref: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """Eigenvalues (P, n) and Jacobian (P, n, n) of the linearisation about the straight,
-    aligned state ``a_ref`` (``a = 0`` by default) in the constant field (``B = (b_x, 0)``):
-    eq. (5) holds iff all have negative real part. ``None`` when the field is not the paper's
-    (no straight equilibrium to test)."""
-    if isinstance(dyn, GenericShapeDynamics) and dyn.model is not None:
-        f = dyn.model.field
-        if not (isinstance(f, OscillatingField) and f.phase == 0.0 and f.rotation == 0.0):
-            return None
+    aligned state ``a_ref`` (``a = 0`` by default) in the constant mean field (``B = (b_x, 0)``
+    for the paper's field): eq. (5) holds iff all have negative real part. ``None`` when there is
+    no straight equilibrium to test: a field that is not the paper's or a Fourier series, or
+    whose mean is not along ``+x`` at every point (e.g. a rotating field, mean zero)."""
+    mean = dyn.mean_field()
+    if mean is None:
+        return None
+    bx, by = (np.asarray(v, dtype=float) for v in mean)
+    if not (np.all(bx > 0) and np.all(by == 0)):
+        return None
     jac = straight_state_jacobian(dyn, a_ref)
     with np.errstate(all="ignore"):
         bad = ~np.all(np.isfinite(jac), axis=(1, 2))
@@ -306,6 +423,7 @@ def linearly_stable(eigs: np.ndarray, jac: np.ndarray) -> np.ndarray:
 __all__ = [
     "GenericShapeDynamics",
     "TwoLinkShapeDynamics",
+    "fourier_wave",
     "shape_dynamics",
     "shape_jacobian",
     "linearly_stable",

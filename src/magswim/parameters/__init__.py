@@ -1,7 +1,7 @@
 """Swimmer and field parameters, and the SI <-> dimensionless converter (the lowest layer)."""
 
 from magswim.parameters import units
-from magswim.parameters.field import CustomField, Field, OscillatingField
+from magswim.parameters.field import CustomField, Field, FourierField, OscillatingField
 from magswim.parameters.swimmer import (
     DimensionlessGroups,
     Swimmer,
@@ -13,6 +13,7 @@ __all__ = [
     "CustomField",
     "DimensionlessGroups",
     "Field",
+    "FourierField",
     "OscillatingField",
     "Swimmer",
     "dimensionless_groups",
