@@ -133,3 +133,19 @@ def test_bad_case_and_eps():
         designs.exact_optimum("IV", 0.4)
     with pytest.raises(ParameterError, match="eps"):
         designs.exact_optimum("I", 1.5)
+
+
+@pytest.mark.parametrize("case", ["I", "II", "III"])
+def test_adjoint_gradient_optimum_agrees_with_derivative_free_simplex(case):
+    # two independent optimisers of the same exact V: quasi-Newton on the adjoint gradient and
+    # Nelder-Mead on values only. V is flat at its maximum, so the simplex (fatol 1e-13) locates
+    # the parameters to ~sqrt(1e-13/V'') ~ 1e-6 (measured 2e-8..8e-7) and V itself to ~1e-13.
+    grad = designs.exact_optimum(case, 0.4)
+    simplex = designs.exact_optimum(case, 0.4, method="nelder-mead")
+    assert grad.V_norm == pytest.approx(simplex.V_norm, rel=1e-11)
+    for name in ("alpha", "beta", "omega"):
+        assert getattr(grad, name) == pytest.approx(getattr(simplex, name), rel=1e-5, abs=1e-6)
+    # the gradient method needs far fewer solves (measured 9-17 against 88-162)
+    assert grad.evaluations < simplex.evaluations
+    with pytest.raises(ParameterError, match="method"):
+        designs.exact_optimum(case, 0.4, method="newton")

@@ -32,6 +32,7 @@ from magswim import theory
 from magswim.errors import NumericalError, ParameterError
 from magswim.model.chain import ChainModel
 from magswim.solvers.periodic import periodic_orbit
+from magswim.solvers.periodic.sensitivity import orbit_sensitivity
 
 #: Optimisation tolerance on the design parameters (SciPy ``xatol``/``xtol``).
 DESIGN_XTOL = 1e-10
@@ -220,7 +221,13 @@ def _pack(case: str, opt: Optimum) -> np.ndarray:
     return np.array([free[k] for k in FREE_PARAMETERS[case]] + [np.log(opt.omega)])
 
 
-def exact_optimum(case: str, eps: float, *, start: Optimum | None = None) -> Optimum:
+#: Methods of :func:`exact_optimum`.
+EXACT_METHODS = ("gradient", "nelder-mead")
+
+
+def exact_optimum(
+    case: str, eps: float, *, start: Optimum | None = None, method: str = "gradient"
+) -> Optimum:
     """Maximum of the exact ``V/(eps^2 l/t_m)`` at amplitude ``eps`` for ``case``.
 
     Parameters
@@ -233,31 +240,39 @@ def exact_optimum(case: str, eps: float, *, start: Optimum | None = None) -> Opt
         Field amplitude ratio, ``0 < eps <= 1``.
     start
         Starting design (default: :func:`leading_order_optimum` of ``case``).
+    method
+        ``"gradient"`` (default): quasi-Newton (L-BFGS-B) on exact gradients of ``V`` from the
+        adjoint of the harmonic-balance equations
+        (:func:`~magswim.solvers.periodic.sensitivity.orbit_sensitivity`: one extra linear solve
+        per evaluation); ``"nelder-mead"``: derivative-free simplex (the independent check).
     """
     case = _case(case)
     eps = check.in_range("eps", eps, 0.0, 1.0)
     if eps == 0:
         raise ParameterError("eps", eps, "> 0 (eps = 0 is the leading order)")
+    if method not in EXACT_METHODS:
+        raise ParameterError("method", method, f"one of {', '.join(EXACT_METHODS)}")
     start = leading_order_optimum(case) if start is None else start
 
-    def solve(p: np.ndarray):
+    def model(p: np.ndarray) -> ChainModel:
         a, b, w = _unpack(case, p)
-        return periodic_orbit(ChainModel.dimensionless(alpha=a, beta=b, eps=eps, omega=w))
+        return ChainModel.dimensionless(alpha=a, beta=b, eps=eps, omega=w)
 
-    def neg_v(p: np.ndarray) -> float:
-        orb = solve(p)
-        return np.inf if not orb.status.ok else -float(orb.V) / eps**2
-
-    res = optimize.minimize(
-        neg_v,
-        _pack(case, start),
-        method="Nelder-Mead",
-        options={"xatol": 1e-7, "fatol": 1e-13, "maxiter": 4000, "maxfev": 8000},
-    )
+    if method == "gradient":
+        res = _maximise_with_gradient(case, model, _pack(case, start), eps)
+    else:
+        res = optimize.minimize(
+            lambda p: (lambda o: np.inf if not o.status.ok else -float(o.V) / eps**2)(
+                periodic_orbit(model(p))
+            ),
+            _pack(case, start),
+            method="Nelder-Mead",
+            options={"xatol": 1e-7, "fatol": 1e-13, "maxiter": 4000, "maxfev": 8000},
+        )
     if not res.success:
         raise NumericalError(f"optimisation of case {case} did not converge: {res.message}")
     a, b, w = _unpack(case, res.x)
-    orb = solve(res.x)
+    orb = periodic_orbit(model(res.x))
     if not orb.status.ok:  # pragma: no cover - the optimum is an interior stable point
         raise NumericalError(f"exact optimum of case {case}: {orb.summary()}", orb.status)
     return Optimum(
@@ -271,6 +286,30 @@ def exact_optimum(case: str, eps: float, *, start: Optimum | None = None) -> Opt
         stable=True,
         evaluations=int(res.nfev),
         message=str(res.message),
+    )
+
+
+def _maximise_with_gradient(case: str, model, x0: np.ndarray, eps: float):  # noqa: ANN001, ANN202
+    """L-BFGS-B on ``-V/eps^2`` with its adjoint gradient in the packed variables (the free
+    ``alpha``/``beta`` and ``log omega``). A point whose orbit is not a stable success gets a
+    value above every admissible one and no gradient, so the line search steps back."""
+    names = [*FREE_PARAMETERS[case], "omega"]
+    worst = {"value": 0.0}
+
+    def fun(p: np.ndarray) -> tuple[float, np.ndarray]:
+        m = model(p)
+        orb = periodic_orbit(m)
+        if not orb.status.ok:
+            return worst["value"] + 1.0, np.zeros_like(p)
+        sens = orbit_sensitivity(m, orb)
+        v = float(orb.V) / eps**2
+        worst["value"] = max(worst["value"], -v)
+        grad = np.array([float(sens.dV[k]) for k in names]) / eps**2
+        grad[-1] *= float(np.exp(p[-1]))  # d/dlog(omega) = omega d/domega
+        return -v, -grad
+
+    return optimize.minimize(
+        fun, x0, jac=True, method="L-BFGS-B", options={"ftol": 1e-15, "gtol": 1e-10}
     )
 
 
