@@ -19,6 +19,7 @@ nav:
   - User guide: user-guide.md
   - Units and device files: units.md
   - Fitting and design: fitting.md
+  - Explorer and notebooks: explorer.md
   - The model: model.md
   - Theory: theory.md
   - Sweeps: sweeps.md
@@ -37,6 +38,7 @@ nav:
       - sweeps: api/sweeps.md
       - plotting: api/plotting.md
       - paper: api/paper.md
+      - explorer: api/explorer.md
       - cli: api/cli.md
       - errors: api/errors.md
 markdown_extensions:

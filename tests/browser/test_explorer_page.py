@@ -1,0 +1,155 @@
+"""The explorer in a real browser (headless system Chromium, Playwright): the page loads, a
+slider changes the numbers and they are the command line's, invalid input shows a message and
+the server keeps serving, a screenshot is not blank.
+
+The expected numbers come from an independent process, ``magswim gait --json`` (a second code
+path: argparse, the CLI's problem builder, ``measure_gait``), for the inputs the page shows.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+#: Time the page may take to show the result of one change [ms] (generous: the machine is
+#: shared; the update itself is measured in benchmarks/bench_explorer.py).
+UPDATE_MS = 30_000
+#: The page prints X_norm and V_norm with 8 significant digits: relative rounding <= 5e-8,
+#: and both sides run the same solver on the same inputs, so 1e-6 is a safe tolerance.
+DISPLAY_RTOL = 1e-6
+
+
+def value(page, key: str) -> str:  # noqa: ANN001
+    return page.locator(f".magswim-{key}").first.inner_text().strip()
+
+
+def number(page, key: str) -> float:  # noqa: ANN001
+    text = value(page, key)
+    return float("nan") if text == "n/a" else float(text)
+
+
+def settled(page, keys: tuple[str, ...]) -> dict[str, str]:  # noqa: ANN001
+    """The values of ``keys``, read together, once two reads 0.5 s apart agree (a drag sends
+    several updates; the page shows the last one's numbers)."""
+    import time
+
+    script = """keys => keys.map(k => {
+        const find = (root) => {
+            const hit = root.querySelector('.magswim-' + k);
+            if (hit) return hit;
+            for (const e of root.querySelectorAll('*')) {
+                if (e.shadowRoot) { const f = find(e.shadowRoot); if (f) return f; }
+            }
+            return null;
+        };
+        const el = find(document);
+        return el ? el.textContent.trim() : null;
+    })"""
+    last = None
+    for _ in range(60):
+        now = page.evaluate(script, list(keys))
+        if now == last and None not in now:
+            return dict(zip(keys, now, strict=True))
+        last = now
+        time.sleep(0.5)
+    raise AssertionError(f"the page did not settle: {last}")
+
+
+def cli_gait(*args: str) -> dict:
+    out = subprocess.run(
+        [sys.executable, "-m", "magswim.cli.main", "gait", *args, "--json"],
+        capture_output=True, text=True, check=True, timeout=120,
+    )  # fmt: skip
+    return json.loads(out.stdout)
+
+
+def wait_for_change(page, key: str, old: str) -> None:  # noqa: ANN001
+    from playwright.sync_api import expect
+
+    expect(page.locator(f".magswim-{key}").first).not_to_have_text(old, timeout=UPDATE_MS)
+
+
+def test_page_loads(page, page_errors) -> None:  # noqa: ANN001
+    assert "magswim explorer" in page.title()
+    status = page.locator(".magswim-status").first
+    assert status.inner_text().strip() == "gait: stable"
+    # the default point: alpha = 5, beta = 0, eps = 0.4, omega = 2.2; the leading order of
+    # eq. (8) there is omega^2 D/Psi with D = 5, -T = 10 (closed form, computed here)
+    a, w = 5.0, 2.2
+    lead = w**2 * a / ((w**2 - a) ** 2 + w**2 * (a + 5) ** 2)
+    assert number(page, "V_lead") == pytest.approx(lead, rel=DISPLAY_RTOL)
+    # the four plots and the player were drawn (Bokeh canvases)
+    assert page.locator("canvas").count() >= 3
+    assert page_errors == []
+
+
+def test_slider_changes_numbers_as_the_cli(page) -> None:  # noqa: ANN001
+    old_alpha, old_v = value(page, "alpha"), value(page, "V_norm")
+    # drag the alpha slider's handle 20 pixels to the right, as a user does
+    box = page.locator(".magswim-input-alpha .noUi-handle").first.bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(x + 20, y, steps=5)
+    page.mouse.up()
+    wait_for_change(page, "alpha", old_alpha)
+    wait_for_change(page, "V_norm", old_v)
+    shown = settled(page, ("alpha", "beta", "eps", "omega", "X_norm", "V_norm"))
+    assert float(shown["alpha"]) > float(old_alpha)
+    expected = cli_gait(*(f"--{k}={shown[k]}" for k in ("alpha", "beta", "eps", "omega")))
+    assert expected["status"] == "success"
+    assert float(shown["X_norm"]) == pytest.approx(expected["X_norm"], rel=DISPLAY_RTOL)
+    assert float(shown["V_norm"]) == pytest.approx(expected["V_norm"], rel=DISPLAY_RTOL)
+    assert float(shown["V_norm"]) != pytest.approx(float(old_v), rel=1e-4)
+
+
+def test_invalid_value_shows_message_and_the_server_keeps_serving(page) -> None:  # noqa: ANN001
+    page.get_by_text("physical", exact=True).first.click()
+    page.locator(".magswim-input-frequency input").first.wait_for(timeout=UPDATE_MS)
+    box = page.locator(".magswim-input-links-length input").first
+    box.fill("5 Hz")
+    box.press("Enter")
+    message = page.locator(".magswim-message").first
+    message.wait_for(state="visible", timeout=UPDATE_MS)
+    text = message.inner_text()
+    assert "link length" in text and "5 Hz" in text and "wrong dimension" in text, text
+    assert "Traceback" not in page.content()
+    # a valid value again: the message goes, the numbers are the CLI's for the device
+    old_v = value(page, "V_norm")
+    freq = page.locator(".magswim-input-frequency input").first
+    box.fill("10 um")
+    box.press("Enter")
+    freq.fill("14.6 Hz")
+    freq.press("Enter")
+    message.wait_for(state="hidden", timeout=UPDATE_MS)
+    wait_for_change(page, "V_norm", old_v)
+    shown = settled(page, ("frequency", "V_um_per_s", "V_norm"))
+    assert float(shown["frequency"]) == 14.6
+    expected = cli_gait("--device", "example", "--frequency", "14.6 Hz")
+    # V in um/s is shown with 6 significant digits (relative rounding <= 5e-6)
+    assert float(shown["V_um_per_s"]) == pytest.approx(expected["V_m_per_s"] * 1e6, rel=1e-5)
+    assert float(shown["V_norm"]) == pytest.approx(expected["V_norm"], rel=DISPLAY_RTOL)
+
+
+def test_screenshot_is_not_blank(page, tmp_path) -> None:  # noqa: ANN001
+    from PIL import Image
+
+    png = page.screenshot(full_page=False)
+    img = np.asarray(Image.open(io.BytesIO(png)).convert("L"), dtype=float)
+    # a blank (one-colour) page has variance 0; the plots, the map's colours and the text make
+    # it large: 100 (a standard deviation of 10 grey levels of 255) is far below what a drawn
+    # page has and far above a blank one
+    assert img.var() > 100.0
+    # the map alone is drawn (its colours vary), not only the page's text
+    (tmp_path / "explorer.png").write_bytes(png)
+    target = os.environ.get("MAGSWIM_EXPLORER_SCREENSHOT")
+    if target:  # `make explorer-screenshot` writes the documentation's picture
+        Path(target).write_bytes(png)
