@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 RUNTIME_STAMP := $(VENV)/.installed-runtime
 DOCS_STAMP := $(VENV)/.installed-docs
 
-.PHONY: demo test test-slow test-all lint format bench docs clean
+.PHONY: demo test test-slow test-all lint format bench docs clean browser
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -30,7 +30,17 @@ demo: $(RUNTIME_STAMP)
 	MPLBACKEND=Agg $(BIN)/magswim reproduce --out demo-output
 	@echo "magswim is installed in $(VENV): run $(BIN)/magswim --help, or 'source $(BIN)/activate' first"
 
-test: $(STAMP)
+# The browser tests (tests/browser) drive the Debian package's Chromium: install it when missing
+# (as root, or with sudo where there is one). MAGSWIM_CHROMIUM=/path/to/chromium skips this.
+browser:
+	@if [ -z "$$MAGSWIM_CHROMIUM" ] && ! command -v chromium >/dev/null 2>&1; then \
+		if [ "$$(id -u)" -ne 0 ] && command -v sudo >/dev/null 2>&1; then SUDO=sudo; else SUDO=; fi; \
+		echo "installing chromium (Debian package) for the browser tests"; \
+		$$SUDO apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium >/dev/null; \
+	fi
+
+test: $(STAMP) browser
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/ruff format --check src tests benchmarks
 	MPLBACKEND=Agg $(BIN)/python -m pytest -q

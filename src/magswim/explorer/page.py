@@ -117,41 +117,39 @@ class Explorer:
     # ------------------------------------------------------------------ widgets
     def _build_widgets(self, start: dict, frequency: float, physical: bool) -> None:
         self.units = pn.widgets.RadioButtonGroup(
-            name="units",
+            label="units",
             options=["dimensionless", "physical"],
             value="physical" if physical else "dimensionless",
-            button_type="primary",
-            button_style="outline",
             css_classes=["magswim-units"],
         )
         a0, a1 = compute.ALPHA_RANGE
         b0, b1 = compute.BETA_RANGE
         e0, e1 = compute.EPS_RANGE
         self.alpha = pn.widgets.EditableFloatSlider(
-            name="alpha = t_m/t_k", start=a0, end=a1, step=0.1, value=start["alpha"],
+            label="alpha = t_m/t_k", start=a0, end=a1, step=0.1, value=start["alpha"],
             css_classes=["magswim-input-alpha"],
         )  # fmt: skip
         self.beta = pn.widgets.EditableFloatSlider(
-            name="beta = h1/h2", start=b0, end=b1, step=0.01, value=start["beta"],
+            label="beta = h1/h2", start=b0, end=b1, step=0.01, value=start["beta"],
             css_classes=["magswim-input-beta"],
         )  # fmt: skip
         self.eps = pn.widgets.EditableFloatSlider(
-            name="eps = b_y/b_x", start=e0, end=e1, step=0.01, value=start["eps"],
+            label="eps = b_y/b_x", start=e0, end=e1, step=0.01, value=start["eps"],
             css_classes=["magswim-input-eps"],
         )  # fmt: skip
         self.omega = pn.widgets.EditableFloatSlider(
-            name="omega [1/t_m]", start=0.05, end=10.0, step=0.01, value=start["omega"],
+            label="omega [1/t_m]", start=0.05, end=10.0, step=0.01, value=start["omega"],
             css_classes=["magswim-input-omega"],
         )  # fmt: skip
         self.physical_inputs = {}
         for path, label, _, unit in PHYSICAL_INPUTS:
             self.physical_inputs[path] = pn.widgets.TextInput(
-                name=f"{label} [{_UNIT_TEXT.get(unit, unit)}]",
+                label=f"{label} [{_UNIT_TEXT.get(unit, unit)}]",
                 value=_quantity_text(self.device.get(path), unit),
                 css_classes=["magswim-input-" + path.replace(".", "-")],
             )
         self.frequency = pn.widgets.TextInput(
-            name="frequency f [Hz]",
+            label="frequency f [Hz]",
             value=f"{frequency:.6g} Hz",
             css_classes=["magswim-input-frequency"],
         )
@@ -164,7 +162,7 @@ class Explorer:
         self.message = pn.pane.HTML("", visible=False, css_classes=["magswim-error"], width=320)
         self.numbers = pn.pane.HTML("", css_classes=["magswim-numbers"], min_width=300)
         self.player = pn.widgets.Player(
-            name="one period", start=0, end=compute.FRAMES, value=0, loop_policy="loop",
+            label="one period", start=0, end=compute.FRAMES, value=0, loop_policy="loop",
             interval=FRAME_INTERVAL_MS, show_loop_controls=False, direction=1, width=320,
             css_classes=["magswim-player"],
         )  # fmt: skip
