@@ -18,7 +18,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
 #: Time the page may take to show the result of one change [ms] (generous: the machine is
 #: shared; the update itself is measured in benchmarks/bench_explorer.py).
 UPDATE_MS = 30_000
@@ -61,6 +60,24 @@ def settled(page, keys: tuple[str, ...]) -> dict[str, str]:  # noqa: ANN001
         last = now
         time.sleep(0.5)
     raise AssertionError(f"the page did not settle: {last}")
+
+
+def bokeh_data(page, name: str) -> dict:  # noqa: ANN001
+    """The data of the page's Bokeh ColumnDataSource ``name``, as the browser holds it."""
+    return page.evaluate(
+        """name => {
+            for (const doc of window.Bokeh.documents) {
+                const m = doc.get_model_by_name(name);
+                if (m) {
+                    const out = {};
+                    for (const [k, v] of Object.entries(m.data)) { out[k] = Array.from(v); }
+                    return out;
+                }
+            }
+            return null;
+        }""",
+        name,
+    )
 
 
 def cli_gait(*args: str) -> dict:
@@ -109,6 +126,12 @@ def test_slider_changes_numbers_as_the_cli(page) -> None:  # noqa: ANN001
     assert float(shown["X_norm"]) == pytest.approx(expected["X_norm"], rel=DISPLAY_RTOL)
     assert float(shown["V_norm"]) == pytest.approx(expected["V_norm"], rel=DISPLAY_RTOL)
     assert float(shown["V_norm"]) != pytest.approx(float(old_v), rel=1e-4)
+    # the plots in the browser moved too: the map's and the curve's current point
+    assert bokeh_data(page, "magswim-map-point")["alpha"] == [float(shown["alpha"])]
+    point = bokeh_data(page, "magswim-curve-point")
+    assert point["omega"] == [float(shown["omega"])]
+    assert point["V"][0] == pytest.approx(float(shown["V_norm"]), rel=DISPLAY_RTOL)
+    assert len(bokeh_data(page, "magswim-frames")["t"]) > 2
 
 
 def test_invalid_value_shows_message_and_the_server_keeps_serving(page) -> None:  # noqa: ANN001
@@ -137,6 +160,9 @@ def test_invalid_value_shows_message_and_the_server_keeps_serving(page) -> None:
     # V in um/s is shown with 6 significant digits (relative rounding <= 5e-6)
     assert float(shown["V_um_per_s"]) == pytest.approx(expected["V_m_per_s"] * 1e6, rel=1e-5)
     assert float(shown["V_norm"]) == pytest.approx(expected["V_norm"], rel=DISPLAY_RTOL)
+    # the example device is alpha = 6, beta = 0.2 (docs/units.md): the map's point is there
+    mp = bokeh_data(page, "magswim-map-point")
+    assert (mp["alpha"][0], mp["beta"][0]) == pytest.approx((6.0, 0.2), rel=1e-9)
 
 
 def test_screenshot_is_not_blank(page, tmp_path) -> None:  # noqa: ANN001
@@ -148,8 +174,7 @@ def test_screenshot_is_not_blank(page, tmp_path) -> None:  # noqa: ANN001
     # it large: 100 (a standard deviation of 10 grey levels of 255) is far below what a drawn
     # page has and far above a blank one
     assert img.var() > 100.0
-    # the map alone is drawn (its colours vary), not only the page's text
     (tmp_path / "explorer.png").write_bytes(png)
     target = os.environ.get("MAGSWIM_EXPLORER_SCREENSHOT")
-    if target:  # `make explorer-screenshot` writes the documentation's picture
-        Path(target).write_bytes(png)
+    if target:  # the documentation's picture (docs/explorer.md says how it is made)
+        Path(target).write_bytes(page.screenshot(full_page=True))

@@ -14,6 +14,7 @@ never a traceback, and the last valid plots stay.
 from __future__ import annotations
 
 import asyncio
+import functools
 import html
 import math
 from pathlib import Path
@@ -40,6 +41,7 @@ from magswim.plotting.style import COLORS
 
 #: Seconds an input must rest before the update starts (the newest change wins).
 DEBOUNCE_S = 0.03
+DEBOUNCE_MS = int(DEBOUNCE_S * 1000)
 #: Milliseconds between animation frames (played in the browser, no server round trip).
 FRAME_INTERVAL_MS = 60
 #: The device whose values fill the physical inputs when none is given.
@@ -106,6 +108,7 @@ class Explorer:
         if frequency is None:
             frequency = device.field.frequency or 10.0
         self.generation = 0
+        self._doc = pn.state.curdoc  # the session's document when served
         self.updates = 0
         self.snapshot: compute.Snapshot | None = None
         self.error: str = ""
@@ -171,8 +174,10 @@ class Explorer:
     def _build_plots(self) -> None:
         tools = "pan,wheel_zoom,box_zoom,reset,save"
         # V(omega): exact and leading order, the current point
-        self.curve_src = ColumnDataSource(dict(omega=[], exact=[], leading=[]))
-        self.curve_point = ColumnDataSource(dict(omega=[], V=[]))
+        self.curve_src = ColumnDataSource(
+            dict(omega=[], exact=[], leading=[]), name="magswim-curve"
+        )
+        self.curve_point = ColumnDataSource(dict(omega=[], V=[]), name="magswim-curve-point")
         p = figure(
             title="V(omega): exact (periodic orbit) and leading order (eq. 8)",
             x_axis_type="log", width=460, height=320, tools=tools,
@@ -194,7 +199,7 @@ class Explorer:
         b0, b1 = compute.BETA_RANGE
         mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=0.09, nan_color="#bfbfbf")
         q = figure(
-            title="leading-order V(omega_v) (Fig. 3), cases I, II, III; grey: outside eq. (5)",
+            title="leading-order V(omega_v), Fig. 3 (grey: outside eq. 5)",
             width=460, height=320, x_range=(a0, a1), y_range=(b0, b1), tools=tools,
             x_axis_label="alpha = t_m/t_k", y_axis_label="beta = h1/h2",
         )  # fmt: skip
@@ -206,7 +211,7 @@ class Explorer:
             marker, color = markers[case]
             q.scatter([a], [b], marker=marker, size=14 if marker == "star" else 10, color=color,
                       line_color="black", legend_label=f"{case}: {v:.4f}")  # fmt: skip
-        self.map_point = ColumnDataSource(dict(alpha=[], beta=[]))
+        self.map_point = ColumnDataSource(dict(alpha=[], beta=[]), name="magswim-map-point")
         q.scatter("alpha", "beta", source=self.map_point, marker="x", size=16, line_width=3,
                   color="red", legend_label="now")  # fmt: skip
         q.legend.label_text_font_size = "8pt"
@@ -214,7 +219,9 @@ class Explorer:
         q.add_layout(q.legend[0], "below")
         self.map_fig = q
         # the swimmer over one period: links, joint, trail, field vector
-        self.frames_src = ColumnDataSource(dict(xs=[], ys=[], cx=[], cy=[], bx=[], by=[], t=[]))
+        self.frames_src = ColumnDataSource(
+            dict(xs=[], ys=[], cx=[], cy=[], bx=[], by=[], t=[]), name="magswim-frames"
+        )
         self.links_src = ColumnDataSource(dict(xs=[], ys=[], color=[]))
         self.trail_src = ColumnDataSource(dict(x=[], y=[]))
         self.field_src = ColumnDataSource(dict(x0=[], y0=[], x1=[], y1=[]))
@@ -281,10 +288,22 @@ class Explorer:
                 getattr(self, key).value = float(getattr(snap.inputs, key))
         self._changed()
 
+    def _served(self) -> bool:
+        """Whether this page belongs to a Bokeh server session (``magswim explore``)."""
+        doc = self._doc
+        return doc is not None and getattr(doc, "session_context", None) is not None
+
     def _changed(self, *events: object) -> object:
-        """Watcher of every input: bump the generation and schedule the update."""
+        """Watcher of every input: bump the generation and schedule the update.
+
+        Served, the update is a Bokeh timeout callback of the session's document (it runs with
+        the document locked, so its changes reach the browser); in a notebook or a script with
+        an event loop, an asyncio task; without a loop, the update runs at once."""
         self.generation += 1
         gen = self.generation
+        if self._served():
+            self._doc.add_timeout_callback(functools.partial(self._tick, gen), DEBOUNCE_MS)
+            return None
         try:
             asyncio.get_running_loop()
         except RuntimeError:  # no event loop (a script): update at once
@@ -292,11 +311,13 @@ class Explorer:
             return None
         return asyncio.ensure_future(self._debounced(gen))
 
+    def _tick(self, gen: int) -> None:
+        if gen == self.generation:  # else a newer change supersedes this one
+            self.refresh(gen)
+
     async def _debounced(self, gen: int) -> None:
         await asyncio.sleep(DEBOUNCE_S)
-        if gen != self.generation:
-            return  # a newer change supersedes this one
-        self.refresh(gen)
+        self._tick(gen)
 
     def inputs(self) -> compute.Inputs:
         """The :class:`~magswim.explorer.compute.Inputs` the widgets hold (raises
@@ -357,6 +378,11 @@ class Explorer:
         self.curve_span.location = i.omega
         self.map_point.data = dict(alpha=[i.alpha], beta=[i.beta])
         self._apply_frames(snap.frames)
+        if not self._served() and self.layout is not None:
+            # Bokeh models changed directly reach a notebook's page only when pushed
+            from panel.io.notebook import push_notebook
+
+            push_notebook(self.layout)
 
     def _apply_frames(self, fr: compute.Frames | None) -> None:
         if fr is None:
