@@ -11,6 +11,7 @@ omega) it times, each the median over the points:
 * ``Explorer.refresh``: read the widgets, compute, and write every Bokeh model of the page (what
   the server does per change before it sends the diff to the browser), new (alpha, beta, eps).
 
+Everything runs with one BLAS thread, as ``magswim explore`` sets (``page.limit_blas_threads``).
 The budget is 200 ms per update; the page adds a 30 ms debounce (``page.DEBOUNCE_S``) and the
 browser's round trip, which this does not measure.
 """
@@ -50,8 +51,9 @@ def best_of(fn, repeat: int = 3) -> float:  # noqa: ANN001
 
 
 def main() -> None:
-    from magswim.explorer.page import Explorer
+    from magswim.explorer.page import Explorer, limit_blas_threads
 
+    limit_blas_threads()  # as `magswim explore` does (baseline and explorer alike)
     compute.speed_map()  # once per server
     compute.snapshot(compute.dimensionless_inputs(alpha=4.0, beta=0.0, eps=0.4, omega=1.0))
     ex = Explorer()  # warm: imports, first solves
@@ -94,8 +96,12 @@ def main() -> None:
     med = {k: statistics.median(v) for k, v in rows.items()}
     worst = {k: max(v) for k, v in rows.items()}
     base = med["bare"]
+    import os
+
+    load = os.getloadavg()[0]
     print(f"explorer update latency, median (max) over {len(POINTS)} points "
-          f"(baseline: one bare periodic_gait call)")  # fmt: skip
+          f"(baseline: one bare periodic_gait call); load average {load:.1f} "
+          f"on {os.cpu_count()} CPUs")  # fmt: skip
     labels = {
         "bare": "baseline: one periodic_gait call",
         "pointwise": f"baseline: {compute.CURVE_POINTS} periodic_gait calls (curve)",
@@ -113,5 +119,89 @@ def main() -> None:
           f"(worst {worst['page'] * 1e3:.1f} ms)")  # fmt: skip
 
 
+#: In the page: a finder through shadow roots, and the time of the Enter key.
+SETUP_JS = """() => {
+  window.__find = (root, sel) => { const h = root.querySelector(sel); if (h) return h;
+    for (const e of root.querySelectorAll('*')) {
+      if (e.shadowRoot) { const f = window.__find(e.shadowRoot, sel); if (f) return f; } }
+    return null; };
+  document.addEventListener('keydown', (ev) => {
+    if (ev.key === 'Enter') { window.__t0 = performance.now(); } }, true);
+}"""
+#: Resolves with the milliseconds from the Enter key to the first animation frame at which the
+#: page shows omega = the text typed.
+WATCH_JS = """(text) => new Promise(resolve => {
+  const check = () => { const c = window.__find(document, '.magswim-omega');
+    if (c && c.textContent.trim() === text && window.__t0 !== undefined) {
+      resolve(performance.now() - window.__t0); } else { requestAnimationFrame(check); } };
+  check();
+})"""
+
+
+def browser_latency(n: int = 12) -> list[float] | None:
+    """End to end in headless Chromium (when Playwright and a ``chromium`` are there): seconds
+    from typing a new omega (Enter) to the page showing its numbers, for ``n`` values; the
+    server is ``magswim explore`` in a subprocess. ``None`` without a browser."""
+    import os
+    import shutil
+    import socket
+    import subprocess
+    import sys
+    import urllib.request
+
+    exe = os.environ.get("MAGSWIM_CHROMIUM") or shutil.which("chromium")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        return None
+    if not exe:
+        return None
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "magswim.cli.main", "explore", "--port", str(port),
+         "--address", "127.0.0.1", "--no-browser"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        for _ in range(300):
+            try:
+                urllib.request.urlopen(url, timeout=2).close()
+                break
+            except OSError:
+                time.sleep(0.2)
+        with sync_playwright() as pw:
+            b = pw.chromium.launch(executable_path=exe, headless=True, args=["--no-sandbox"])
+            page = b.new_page(viewport={"width": 1400, "height": 900})
+            page.goto(url)
+            page.locator(".magswim-V_norm").first.wait_for(timeout=60_000)
+            # in the page: from the Enter key to the frame that shows the new number
+            page.evaluate(SETUP_JS)
+            box = page.locator(".magswim-input-omega input").first
+            out = []
+            for k, w in enumerate(np.linspace(1.0, 4.0, n + 1)):
+                text = repr(float(round(w, 3)))
+                page.evaluate("() => { window.__t0 = undefined; }")
+                box.fill(text)
+                box.press("Enter")
+                ms = page.evaluate(WATCH_JS, text)
+                if k:  # the first change warms the page
+                    out.append(ms / 1e3)
+            b.close()
+        return out
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
 if __name__ == "__main__":
     main()
+    lat = browser_latency()
+    if lat is None:
+        print("browser latency: skipped (no Playwright or no chromium)")
+    else:
+        print(f"browser, Enter on a typed omega -> new numbers drawn (30 ms debounce included): "
+              f"median {statistics.median(lat) * 1e3:.0f} ms, max {max(lat) * 1e3:.0f} ms "
+              f"over {len(lat)} changes")  # fmt: skip

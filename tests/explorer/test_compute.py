@@ -102,20 +102,30 @@ def test_speed_map_is_fig3() -> None:
     assert m.optima["II"][1:] == pytest.approx((1 / 3, 0.08), abs=1e-6)
 
 
-def test_frames_are_one_period_of_the_periodic_gait() -> None:
-    inp = compute.dimensionless_inputs(alpha=5.0, beta=0.0, eps=0.4, omega=2.2)
+@pytest.mark.parametrize("a, b, e, w", [(5.0, 0.0, 0.4, 2.2), (0.5, 0.2, 0.6, 0.2)])
+def test_frames_are_one_period_of_the_periodic_gait(a, b, e, w) -> None:  # noqa: ANN001
+    from magswim.plotting.animation import animation_data
+
+    inp = compute.dimensionless_inputs(alpha=a, beta=b, eps=e, omega=w)
     p = compute.point(inp)
     fr = compute.frames(inp, p)
     assert fr.ends.shape == (compute.FRAMES + 1, 2, 2, 2)
-    # the trail's drift over the period, integrated in time from the orbit's start, is the
-    # spectral X of the periodic orbit (two methods)
-    assert fr.trail[-1, 0] - fr.trail[0, 0] == pytest.approx(p.X, rel=1e-5)
+    # a second method: time-marching the equations of motion over the period (solve_ivp,
+    # through the animation module) from the orbit's state at t = 0; both are far more accurate
+    # than 1e-7 l (they agree to ~1e-9 l here)
+    q0 = np.concatenate([[0.0, 0.0], p.orbit.shape_at(0.0)])
+    marched, _ = animation_data(compute.model_of(inp), periods=1,
+                                frames_per_period=compute.FRAMES, q0=q0)  # fmt: skip
+    np.testing.assert_allclose(fr.trail, marched.trail, atol=1e-7)
+    np.testing.assert_allclose(fr.ends, marched.ends, atol=1e-7)
+    # the drift over the period is the orbit's X (spectral quadrature of the same velocity)
+    assert fr.trail[-1, 0] - fr.trail[0, 0] == pytest.approx(p.X, rel=1e-9)
     # the shape returns to itself after one period (a periodic gait, not the start from rest)
     d0, d1 = fr.ends[0] - fr.trail[0], fr.ends[-1] - fr.trail[-1]
     np.testing.assert_allclose(d0, d1, atol=1e-5)
     # B(t)/b_x = (1, eps sin(omega t)): (1, 0) at t = 0 and (1, eps) a quarter period later
     np.testing.assert_allclose(fr.field[0], [1.0, 0.0], atol=1e-12)
-    np.testing.assert_allclose(fr.field[compute.FRAMES // 4], [1.0, 0.4], atol=1e-12)
+    np.testing.assert_allclose(fr.field[compute.FRAMES // 4], [1.0, e], atol=1e-12)
 
 
 @pytest.mark.parametrize(

@@ -45,6 +45,8 @@ CURVE_DECADES = 1.5
 CURVE_FALLBACK = (0.01, 100.0)
 #: Frames of the animation over one period.
 FRAMES = 48
+#: Samples of the velocity over one period for the animation's positions (spectral quadrature).
+VELOCITY_SAMPLES = 256
 #: Ranges of the sliders and of the (alpha, beta) map: the paper's Fig. 3 for alpha and beta.
 ALPHA_RANGE = (-6.0, 12.0)
 BETA_RANGE = (-1.0, 1.0)
@@ -304,21 +306,36 @@ def speed_map(n: int = MAP_POINTS) -> SpeedMap:
 
 
 def frames(inputs: Inputs, p: Point, n: int = FRAMES) -> Frames | None:
-    """The swimmer over one period of its periodic gait (``None`` where there is no orbit):
-    :func:`magswim.plotting.animation.animation_data` started on the orbit's shape at ``t = 0``,
-    so the motion shown is the steady state, not the start from rest."""
-    from magswim.plotting.animation import animation_data
+    """The swimmer over one period of its periodic gait (``None`` where there is no orbit).
 
+    The shape ``(theta, phi)`` is the periodic orbit's own Fourier series
+    (:meth:`~magswim.PeriodicOrbit.shape_at`); the position of link 1's centre integrates the
+    model's velocity (:meth:`~magswim.ChainModel.rhs`, which does not depend on the position) on
+    the orbit, spectrally: the velocity is sampled at :data:`VELOCITY_SAMPLES` times over the
+    period and each of its harmonics integrated exactly, so the drift over the period is the
+    orbit's ``X``. (A millisecond, where time-marching the period with
+    :func:`magswim.plotting.animation.animation_data` takes tens; the tests compare the two.)
+    """
     if p.orbit is None or not p.ok:
         return None
     model = model_of(inputs)
-    shape0 = np.asarray(p.orbit.shape_at(0.0), dtype=float)
-    q0 = np.concatenate([[0.0, 0.0], shape0])
-    try:
-        data, _ = animation_data(model, periods=1, frames_per_period=n, q0=q0)
-    except MagswimError:
+    T = float(model.period)
+    w = 2.0 * math.pi / T
+    m = VELOCITY_SAMPLES
+    ts = np.arange(m) * (T / m)
+    shape = np.asarray(p.orbit.shape_at(ts), dtype=float)
+    vel = np.asarray(model.rhs(ts, np.concatenate([np.zeros((m, 2)), shape], axis=1)))[:, :2]
+    c = np.fft.rfft(vel, axis=0) / m  # v(t) = c_0 + 2 Re sum_k c_k exp(i k w t)
+    k = np.arange(1, m // 2)  # without the Nyquist term
+    t = np.linspace(0.0, T, n + 1)
+    phase = (np.exp(1j * w * np.outer(t, k)) - 1.0) / (1j * w * k)  # int_0^t exp(i k w s) ds
+    pos = np.real(c[0])[None, :] * t[:, None] + 2.0 * np.real(phase @ c[1 : m // 2])
+    q = np.concatenate([pos, np.asarray(p.orbit.shape_at(t), dtype=float)], axis=1)
+    ends = np.asarray(model.link_endpoints(q))
+    field = np.asarray(model.B(t))
+    if not (np.all(np.isfinite(ends)) and np.all(np.isfinite(field))):
         return None
-    return Frames(data.t, data.ends, data.field, data.trail)
+    return Frames(t, ends, field, pos)
 
 
 def snapshot(inputs: Inputs, *, animate: bool = True) -> Snapshot:

@@ -43,7 +43,7 @@ from magswim.plotting.style import COLORS
 DEBOUNCE_S = 0.03
 DEBOUNCE_MS = int(DEBOUNCE_S * 1000)
 #: Milliseconds between animation frames (played in the browser, no server round trip).
-FRAME_INTERVAL_MS = 60
+FRAME_INTERVAL_MS = 80
 #: The device whose values fill the physical inputs when none is given.
 DEFAULT_DEVICE = "example"
 #: The dimensionless point shown first: case I's optimum alpha = 5 at eps = 0.4, omega = 2.2.
@@ -61,6 +61,9 @@ PHYSICAL_INPUTS = (
 )
 #: How each unit is written in the inputs.
 _UNIT_TEXT = {"mPa*s": "mPa s", "A*m**2": "A m^2", "N*m": "N m"}
+
+
+_EMPTY_FRAMES = {k: [] for k in ("t", "cx", "cy", "bx", "by")}
 
 
 def _fmt(value: float, digits: int = 6) -> str:
@@ -109,6 +112,7 @@ class Explorer:
             frequency = device.field.frequency or 10.0
         self.generation = 0
         self._doc = pn.state.curdoc  # the session's document when served
+        self._curve_shown: compute.Curve | None = None
         self.updates = 0
         self.snapshot: compute.Snapshot | None = None
         self.error: str = ""
@@ -219,9 +223,9 @@ class Explorer:
         q.add_layout(q.legend[0], "below")
         self.map_fig = q
         # the swimmer over one period: links, joint, trail, field vector
-        self.frames_src = ColumnDataSource(
-            dict(xs=[], ys=[], cx=[], cy=[], bx=[], by=[], t=[]), name="magswim-frames"
-        )
+        # one row per frame: t, link 1's centre (cx, cy), the arrow (bx, by) and, for each link
+        # j, its end points (xa{j}, ya{j}) -> (xb{j}, yb{j}); flat arrays travel as binary
+        self.frames_src = ColumnDataSource(dict(_EMPTY_FRAMES), name="magswim-frames")
         self.links_src = ColumnDataSource(dict(xs=[], ys=[], color=[]))
         self.trail_src = ColumnDataSource(dict(x=[], y=[]))
         self.field_src = ColumnDataSource(dict(x0=[], y0=[], x1=[], y1=[]))
@@ -248,8 +252,13 @@ class Explorer:
             const n = d.t.length;
             if (n == 0) { return; }
             const i = Math.min(cb_obj.value, n - 1);
-            links.data = {xs: d.xs[i], ys: d.ys[i], color: links.data.color};
-            trail.data = {x: d.cx.slice(0, i + 1), y: d.cy.slice(0, i + 1)};
+            const xs = [], ys = [];
+            for (let j = 0; ("xa" + j) in d; j++) {
+                xs.push([d["xa" + j][i], d["xb" + j][i]]);
+                ys.push([d["ya" + j][i], d["yb" + j][i]]);
+            }
+            links.data = {xs: xs, ys: ys, color: links.data.color};
+            trail.data = {x: Array.from(d.cx).slice(0, i + 1), y: Array.from(d.cy).slice(0, i + 1)};
             const f = field.data;
             field.data = {x0: f.x0, y0: f.y0, x1: [f.x0[0] + d.bx[i]], y1: [f.y0[0] + d.by[i]]};
             """,
@@ -373,7 +382,9 @@ class Explorer:
         self.message.visible = False
         i, p, c = snap.inputs, snap.point, snap.curve
         self.numbers.object = _numbers_html(snap)
-        self.curve_src.data = dict(omega=c.omega, exact=c.exact, leading=c.leading)
+        if c is not self._curve_shown:  # the curve is cached: unchanged when only omega moved
+            self.curve_src.data = dict(omega=c.omega, exact=c.exact, leading=c.leading)
+            self._curve_shown = c
         self.curve_point.data = dict(omega=[i.omega], V=[p.V_norm])
         self.curve_span.location = i.omega
         self.map_point.data = dict(alpha=[i.alpha], beta=[i.beta])
@@ -386,15 +397,13 @@ class Explorer:
 
     def _apply_frames(self, fr: compute.Frames | None) -> None:
         if fr is None:
-            self.frames_src.data = dict(xs=[], ys=[], cx=[], cy=[], bx=[], by=[], t=[])
+            self.frames_src.data = dict(_EMPTY_FRAMES)
             self.links_src.data = dict(xs=[], ys=[], color=[])
             self.trail_src.data = dict(x=[], y=[])
             self.field_src.data = dict(x0=[], y0=[], x1=[], y1=[])
             return
         ends = fr.ends  # (n, links, 2 ends, 2 coordinates)
         n, nl = ends.shape[:2]
-        xs = [[ends[k, j, :, 0].tolist() for j in range(nl)] for k in range(n)]
-        ys = [[ends[k, j, :, 1].tolist() for j in range(nl)] for k in range(n)]
         # the field arrow: B/b_x scaled to half a link, from a corner of the swimmer's box
         pts = ends.reshape(-1, 2)
         lo, hi = pts.min(axis=0), pts.max(axis=0)
@@ -409,11 +418,17 @@ class Explorer:
         self.swimmer_fig.y_range.update(
             start=cy + 0.2 - half * 320 / 460, end=cy + 0.2 + half * 320 / 460
         )
-        self.frames_src.data = dict(
-            xs=xs, ys=ys, cx=fr.trail[:, 0], cy=fr.trail[:, 1], bx=bx, by=by, t=fr.t
-        )
+        data = dict(t=fr.t, cx=fr.trail[:, 0], cy=fr.trail[:, 1], bx=bx, by=by)
+        for j in range(nl):
+            data.update({f"xa{j}": ends[:, j, 0, 0], f"ya{j}": ends[:, j, 0, 1],
+                         f"xb{j}": ends[:, j, 1, 0], f"yb{j}": ends[:, j, 1, 1]})  # fmt: skip
+        self.frames_src.data = {k: np.ascontiguousarray(v, dtype=float) for k, v in data.items()}
         k = min(int(self.player.value), n - 1)
-        self.links_src.data = dict(xs=xs[k], ys=ys[k], color=[COLORS[j % 2] for j in range(nl)])
+        self.links_src.data = dict(
+            xs=[ends[k, j, :, 0].tolist() for j in range(nl)],
+            ys=[ends[k, j, :, 1].tolist() for j in range(nl)],
+            color=[COLORS[j % 2] for j in range(nl)],
+        )
         self.trail_src.data = dict(x=fr.trail[: k + 1, 0], y=fr.trail[: k + 1, 1])
         self.field_src.data = dict(x0=[x0], y0=[y0], x1=[x0 + bx[k]], y1=[y0 + by[k]])
         self.player.end = n - 1
@@ -480,6 +495,17 @@ def app(
     return ex.layout
 
 
+def limit_blas_threads() -> None:
+    """One BLAS thread for this process (``threadpoolctl``): the explorer's solves are small
+    matrices, and on a loaded machine a multi-threaded BLAS made one periodic solve 15-20 times
+    slower here (500 ms instead of 25-35 ms with 2 threads on 2 busy cores)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl comes with the explore extra
+        return
+    threadpool_limits(limits=1)
+
+
 def serve(
     device: Device | str | Path | None = None,
     *,
@@ -494,6 +520,8 @@ def serve(
     def page() -> pn.viewable.Viewable:
         return app(device, frequency=frequency)
 
+    limit_blas_threads()
+
     origins = sorted({f"{address}:{port}", f"localhost:{port}", f"127.0.0.1:{port}"})
     pn.serve(
         page, port=port, address=address, show=show, title="magswim explorer",
@@ -501,4 +529,4 @@ def serve(
     )  # fmt: skip
 
 
-__all__ = ["DEBOUNCE_S", "Explorer", "app", "serve"]
+__all__ = ["DEBOUNCE_S", "Explorer", "app", "limit_blas_threads", "serve"]
