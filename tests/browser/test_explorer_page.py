@@ -103,8 +103,20 @@ def test_page_loads(page, page_errors) -> None:  # noqa: ANN001
     a, w = 5.0, 2.2
     lead = w**2 * a / ((w**2 - a) ** 2 + w**2 * (a + 5) ** 2)
     assert number(page, "V_lead") == pytest.approx(lead, rel=DISPLAY_RTOL)
-    # the four plots and the player were drawn (Bokeh canvases)
+    # the three plots were drawn (Bokeh canvases)
     assert page.locator("canvas").count() >= 3
+    # the swimmer moves: the animation runs in the browser
+    import time
+
+    first = bokeh_data(page, "magswim-links")
+    time.sleep(0.5)
+    assert bokeh_data(page, "magswim-links") != first
+    page.locator(".magswim-play button").first.click()  # pause
+    time.sleep(0.3)
+    paused = bokeh_data(page, "magswim-links")
+    time.sleep(0.5)
+    assert bokeh_data(page, "magswim-links") == paused
+    page.locator(".magswim-play button").first.click()  # play again
     assert page_errors == []
 
 

@@ -25,6 +25,7 @@ from bokeh.models import (
     Arrow,
     ColorBar,
     ColumnDataSource,
+    CustomJS,
     LinearColorMapper,
     Range1d,
     Span,
@@ -64,6 +65,30 @@ _UNIT_TEXT = {"mPa*s": "mPa s", "A*m**2": "A m^2", "N*m": "N m"}
 
 
 _EMPTY_FRAMES = {k: [] for k in ("t", "cx", "cy", "bx", "by")}
+
+#: The animation, in the browser: a timer (one per page, kept on the frames' model) shows frame
+#: ``i`` of ``frames`` every FRAME_INTERVAL_MS: the links, the trail up to ``i``, the arrow.
+_ANIMATE_JS = """
+if (frames._magswim_timer === undefined) {
+  frames._magswim_i = 0;
+  frames._magswim_timer = setInterval(() => {
+    const d = frames.data;
+    const n = d.t.length;
+    if (frames._magswim_paused || n == 0) { return; }
+    const i = (frames._magswim_i + 1) % n;
+    frames._magswim_i = i;
+    const xs = [], ys = [];
+    for (let j = 0; ("xa" + j) in d; j++) {
+      xs.push([d["xa" + j][i], d["xb" + j][i]]);
+      ys.push([d["ya" + j][i], d["yb" + j][i]]);
+    }
+    links.data = {xs: xs, ys: ys, color: links.data.color};
+    trail.data = {x: Array.from(d.cx).slice(0, i + 1), y: Array.from(d.cy).slice(0, i + 1)};
+    const f = field.data;
+    field.data = {x0: f.x0, y0: f.y0, x1: [f.x0[0] + d.bx[i]], y1: [f.y0[0] + d.by[i]]};
+  }, INTERVAL);
+}
+""".replace("INTERVAL", str(FRAME_INTERVAL_MS))
 
 
 def _fmt(value: float, digits: int = 6) -> str:
@@ -168,11 +193,11 @@ class Explorer:
         self.units.param.watch(self._units_changed, "value")
         self.message = pn.pane.HTML("", visible=False, css_classes=["magswim-error"], width=320)
         self.numbers = pn.pane.HTML("", css_classes=["magswim-numbers"], min_width=300)
-        self.player = pn.widgets.Player(
-            label="one period", start=0, end=compute.FRAMES, value=0, loop_policy="loop",
-            interval=FRAME_INTERVAL_MS, show_loop_controls=False, direction=1, width=320,
-            css_classes=["magswim-player"],
-        )  # fmt: skip
+        # play/pause of the animation, which runs in the browser (no message to the server per
+        # frame: only a click on this button is sent)
+        self.play = pn.widgets.Toggle(
+            label="play / pause the period", value=True, width=200, css_classes=["magswim-play"]
+        )
 
     # ------------------------------------------------------------------ plots
     def _build_plots(self) -> None:
@@ -226,7 +251,7 @@ class Explorer:
         # one row per frame: t, link 1's centre (cx, cy), the arrow (bx, by) and, for each link
         # j, its end points (xa{j}, ya{j}) -> (xb{j}, yb{j}); flat arrays travel as binary
         self.frames_src = ColumnDataSource(dict(_EMPTY_FRAMES), name="magswim-frames")
-        self.links_src = ColumnDataSource(dict(xs=[], ys=[], color=[]))
+        self.links_src = ColumnDataSource(dict(xs=[], ys=[], color=[]), name="magswim-links")
         self.trail_src = ColumnDataSource(dict(x=[], y=[]))
         self.field_src = ColumnDataSource(dict(x0=[], y0=[], x1=[], y1=[]))
         s = figure(
@@ -244,25 +269,19 @@ class Explorer:
         )  # fmt: skip
         s.legend.location = "bottom_right"
         self.swimmer_fig = s
-        self.player.jscallback(
-            args=dict(frames=self.frames_src, links=self.links_src, trail=self.trail_src,
-                      field=self.field_src),
-            value="""
-            const d = frames.data;
-            const n = d.t.length;
-            if (n == 0) { return; }
-            const i = Math.min(cb_obj.value, n - 1);
-            const xs = [], ys = [];
-            for (let j = 0; ("xa" + j) in d; j++) {
-                xs.push([d["xa" + j][i], d["xb" + j][i]]);
-                ys.push([d["ya" + j][i], d["yb" + j][i]]);
-            }
-            links.data = {xs: xs, ys: ys, color: links.data.color};
-            trail.data = {x: Array.from(d.cx).slice(0, i + 1), y: Array.from(d.cy).slice(0, i + 1)};
-            const f = field.data;
-            field.data = {x0: f.x0, y0: f.y0, x1: [f.x0[0] + d.bx[i]], y1: [f.y0[0] + d.by[i]]};
-            """,
-        )  # fmt: skip
+        args = dict(frames=self.frames_src, links=self.links_src, trail=self.trail_src,
+                    field=self.field_src)  # fmt: skip
+        # new frames from the server (and the page's load, see _loaded) start the timer
+        self.frames_src.js_on_change("data", CustomJS(args=args, code=_ANIMATE_JS))
+        self.play.jscallback(
+            args=args, value="frames._magswim_paused = !cb_obj.active;\n" + _ANIMATE_JS
+        )
+        pn.state.onload(self._loaded)
+
+    def _loaded(self) -> None:
+        """After the page loaded in the browser: send the frames once more, which starts the
+        animation's timer there (the first frames came with the page, not as a change)."""
+        self.frames_src.data = dict(self.frames_src.data)
 
     def _build_layout(self) -> None:
         intro = pn.pane.Markdown(
@@ -277,7 +296,7 @@ class Explorer:
                          width=340)  # fmt: skip
         plots = pn.Column(
             pn.Row(pn.pane.Bokeh(self.curve_fig), pn.pane.Bokeh(self.map_fig)),
-            pn.Row(pn.Column(pn.pane.Bokeh(self.swimmer_fig), self.player)),
+            pn.Row(pn.Column(pn.pane.Bokeh(self.swimmer_fig), self.play)),
         )
         self.layout = pn.Row(side, plots, css_classes=["magswim-explorer"])
 
@@ -423,7 +442,7 @@ class Explorer:
             data.update({f"xa{j}": ends[:, j, 0, 0], f"ya{j}": ends[:, j, 0, 1],
                          f"xb{j}": ends[:, j, 1, 0], f"yb{j}": ends[:, j, 1, 1]})  # fmt: skip
         self.frames_src.data = {k: np.ascontiguousarray(v, dtype=float) for k, v in data.items()}
-        k = min(int(self.player.value), n - 1)
+        k = 0
         self.links_src.data = dict(
             xs=[ends[k, j, :, 0].tolist() for j in range(nl)],
             ys=[ends[k, j, :, 1].tolist() for j in range(nl)],
@@ -431,7 +450,6 @@ class Explorer:
         )
         self.trail_src.data = dict(x=fr.trail[: k + 1, 0], y=fr.trail[: k + 1, 1])
         self.field_src.data = dict(x0=[x0], y0=[y0], x1=[x0 + bx[k]], y1=[y0 + by[k]])
-        self.player.end = n - 1
 
 
 def _numbers_html(snap: compute.Snapshot) -> str:
