@@ -48,7 +48,7 @@ test: $(STAMP) browser
 test-slow: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m slow
 
-test-all: $(STAMP)
+test-all: $(STAMP) browser
 	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m "slow or not slow"
 
 lint: $(STAMP)
