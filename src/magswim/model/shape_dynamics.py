@@ -77,10 +77,14 @@ class TwoLinkShapeDynamics:
         straight-state test."""
         return _mean_field(self.p, self.wave)
 
-    def _geometry(self, a: np.ndarray) -> tuple[np.ndarray, ...]:
+    def _geometry(self, a: np.ndarray, derivative: bool = False) -> tuple[np.ndarray, ...]:
         """Schur complement ``S`` (entries ``stt, stp, spp``), ``W = Rpp^-1 Rpa`` (``wxt, wxp,
-        wyt, wyp``) and ``cos, sin`` of ``theta`` and ``phi`` at shape states ``a`` (P, M, 2)."""
-        p = {k: v[:, None] for k, v in self.p.items()}
+        wyt, wyp``) and ``cos, sin`` of ``theta`` and ``phi`` at shape states ``a`` (P, M, 2).
+
+        With ``derivative``, also ``dS/dphi`` (``dtt, dtp, dpp``): the resistance matrix depends
+        on ``phi`` only, and ``S' = Raa' - (Rpa'^T W + W^T Rpa') + W^T Rpp' W`` (from
+        ``d(Rpp^-1) = -Rpp^-1 Rpp' Rpp^-1``), each entry differentiated in closed form below."""
+        p = self._cols()
         l1, l2, ct, cn = p["l1"], p["l2"], p["c_t"], p["c_n"]
         th, ph = a[..., 0], a[..., 1]
         c, sn = np.cos(ph), np.sin(ph)
@@ -89,27 +93,58 @@ class TwoLinkShapeDynamics:
         h = 0.5 * l2
         wt, wn = ct * l2, cn * l2
         a2t = 0.5 * l1 * sn
-        rxx = ct * l1 + wt * c * c + wn * sn * sn
-        rxy = (wt - wn) * c * sn
-        ryy = cn * l1 + wt * sn * sn + wn * c * c
+        cc, ss, cs = c * c, sn * sn, c * sn
+        rxx = ct * l1 + wt * cc + wn * ss
+        rxy = (wt - wn) * cs
+        ryy = cn * l1 + wt * ss + wn * cc
         rxt = wt * c * a2t - wn * sn * q
-        rxp = -wn * sn * h
+        rxp = -wn * h * sn
         ryt = wt * sn * a2t + wn * c * q
-        ryp = wn * c * h
+        ryp = wn * h * c
         rot = cn / 12.0
         rtt = wt * a2t * a2t + wn * q * q + rot * (l1**3 + l2**3)
         rtp = wn * q * h + rot * l2**3
         rpp = wn * h * h + rot * l2**3
-        det_p = rxx * ryy - rxy * rxy
+        inv_det = 1.0 / (rxx * ryy - rxy * rxy)
         # W = Rpp^-1 Rpa
-        wxt = (ryy * rxt - rxy * ryt) / det_p
-        wxp = (ryy * rxp - rxy * ryp) / det_p
-        wyt = (rxx * ryt - rxy * rxt) / det_p
-        wyp = (rxx * ryp - rxy * rxp) / det_p
+        wxt = (ryy * rxt - rxy * ryt) * inv_det
+        wxp = (ryy * rxp - rxy * ryp) * inv_det
+        wyt = (rxx * ryt - rxy * rxt) * inv_det
+        wyp = (rxx * ryp - rxy * rxp) * inv_det
         stt = rtt - (rxt * wxt + ryt * wyt)
         stp = rtp - (rxt * wxp + ryt * wyp)
         spp = rpp - (rxp * wxp + ryp * wyp)
-        return stt, stp, spp, wxt, wxp, wyt, wyp, np.cos(th), np.sin(th), c, sn
+        out = (stt, stp, spp, wxt, wxp, wyt, wyp, np.cos(th), np.sin(th), c, sn)
+        if not derivative:
+            return out
+        # d/dphi of every entry (c' = -sn, sn' = c)
+        dq = -0.5 * l1 * sn
+        da2t = 0.5 * l1 * c
+        dxx = 2.0 * (wn - wt) * cs
+        dxy = (wt - wn) * (cc - ss)
+        dyy = -dxx
+        dxt = wt * (c * da2t - sn * a2t) - wn * (c * q + sn * dq)
+        dxp = -wn * h * c
+        dyt = wt * (c * a2t + sn * da2t) + wn * (c * dq - sn * q)
+        dyp = -wn * h * sn
+        dtt = 2.0 * (wt * a2t * da2t + wn * q * dq)
+        dtp = wn * h * dq
+        # W^T Rpp' W terms
+        qtt = wxt * wxt * dxx + 2.0 * wxt * wyt * dxy + wyt * wyt * dyy
+        qtp = wxt * wxp * dxx + (wxt * wyp + wyt * wxp) * dxy + wyt * wyp * dyy
+        qpp = wxp * wxp * dxx + 2.0 * wxp * wyp * dxy + wyp * wyp * dyy
+        d_tt = dtt - 2.0 * (dxt * wxt + dyt * wyt) + qtt
+        d_tp = dtp - (dxt * wxp + dyt * wyp + wxt * dxp + wyt * dyp) + qtp
+        d_pp = -2.0 * (dxp * wxp + dyp * wyp) + qpp
+        return out + (d_tt, d_tp, d_pp)
+
+    def _cols(self) -> dict[str, np.ndarray]:
+        """The parameters as (P, 1) columns (cached: the solver evaluates many times)."""
+        cols = self.__dict__.get("_cols_cache")
+        if cols is None:
+            cols = {k: v[:, None] for k, v in self.p.items()}
+            self._cols_cache = cols
+        return cols
 
     def evaluate(self, s: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Shape rates ``adot`` (P, M, 2) and lab velocities ``xdot, ydot`` (P, M) at phases
@@ -123,23 +158,57 @@ class TwoLinkShapeDynamics:
         """As :meth:`evaluate`, in a given field: ``bx, by`` (P, M) at the states ``a`` (P, M, 2).
         The shape rates are affine in the field (linear plus the spring term), which is what the
         sensitivities with respect to waveform coefficients use."""
-        p = {k: v[:, None] for k, v in self.p.items()}
-        stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn = self._geometry(a)
+        return self._rates(a, bx, by, jacobian=False)[:3]
+
+    def evaluate_jacobian(
+        self, s: np.ndarray, a: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Shape rates ``f`` (P, M, 2), lab velocities ``xdot, ydot`` (P, M) and the exact
+        Jacobian ``df/da`` (P, M, 2, 2) at phases ``s`` (P, M) and states ``a`` (P, M, 2).
+
+        ``f = S^-1 F`` with the Schur complement ``S(phi)`` and the generalised forces
+        ``F(theta, phi, B)``, so ``df/dtheta = S^-1 dF/dtheta`` and ``df/dphi = S^-1 (dF/dphi -
+        S' f)`` (the derivatives of :meth:`_geometry`); the tests check it against complex-step
+        differentiation."""
+        bx, by = self.field_at(s)
+        return self._rates(a, bx, by, jacobian=True)
+
+    def _rates(self, a: np.ndarray, bx: np.ndarray, by: np.ndarray, *, jacobian: bool):  # noqa: ANN202
+        p = self._cols()
+        g = self._geometry(a, derivative=jacobian)
+        stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn = g[:11]
         ph = a[..., 1]
         bbx = cth * bx + sth * by  # field in link 1's body frame
-        bby = -sth * bx + cth * by
-        tau1 = p["h1"] * bby
-        tau2 = p["h2"] * (c * bby - sn * bbx)
-        f_th = tau1 + tau2
-        f_ph = tau2 - p["k"] * ph
-        det_s = stt * spp - stp * stp
-        thd = (spp * f_th - stp * f_ph) / det_s
-        phd = (stt * f_ph - stp * f_th) / det_s
+        bby = cth * by - sth * bx
+        h1, h2, k = p["h1"], p["h2"], p["k"]
+        tau2 = h2 * (c * bby - sn * bbx)
+        f_th = h1 * bby + tau2
+        f_ph = tau2 - k * ph
+        inv_s = 1.0 / (stt * spp - stp * stp)
+        thd = (spp * f_th - stp * f_ph) * inv_s
+        phd = (stt * f_ph - stp * f_th) * inv_s
         u = -(wxt * thd + wxp * phd)
         v = -(wyt * thd + wyp * phd)
         xd = cth * u - sth * v
         yd = sth * u + cth * v
-        return np.stack([thd, phd], axis=-1), xd, yd
+        f = np.stack([thd, phd], axis=-1)
+        if not jacobian:
+            return f, xd, yd
+        d_tt, d_tp, d_pp = g[11:]
+        # dF/dtheta (d bbx/dtheta = bby, d bby/dtheta = -bbx) and dF/dphi
+        tau2_t = -h2 * (c * bbx + sn * bby)
+        ft_t = -h1 * bbx + tau2_t
+        fp_t = tau2_t
+        tau2_p = tau2_t  # d tau2/dphi = h2 (-sn bby - c bbx): the same expression
+        # right-hand sides of S df/dphi = dF/dphi - S' f
+        gt = tau2_p - (d_tt * thd + d_tp * phd)
+        gp = tau2_p - k - (d_tp * thd + d_pp * phd)
+        jac = np.empty(a.shape + (2,), dtype=np.result_type(a, bx, float))
+        jac[..., 0, 0] = (spp * ft_t - stp * fp_t) * inv_s
+        jac[..., 1, 0] = (stt * fp_t - stp * ft_t) * inv_s
+        jac[..., 0, 1] = (spp * gt - stp * gp) * inv_s
+        jac[..., 1, 1] = (stt * gp - stp * gt) * inv_s
+        return f, xd, yd, jac
 
     def lab_velocity_gain(self, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``G_x, G_y`` (P, M, 2) with ``xdot = G_x(a) . adot``, ``ydot = G_y(a) . adot``.
@@ -295,7 +364,10 @@ class GenericShapeDynamics:
 
 
 def shape_jacobian(dyn, s: np.ndarray, a: np.ndarray):  # noqa: ANN001, ANN201
-    """``f``, ``xdot``, ``ydot`` and the forward-difference Jacobian ``df/da`` (P, M, n, n)."""
+    """``f``, ``xdot``, ``ydot`` and the Jacobian ``df/da`` (P, M, n, n): exact (closed form)
+    for the two-link dynamics, forward differences for the generic core."""
+    if isinstance(dyn, TwoLinkShapeDynamics):
+        return dyn.evaluate_jacobian(s, a)
     f, xd, yd = dyn.evaluate(s, a)
     jac = jacobian(lambda z: dyn.evaluate(s, z)[0], a, scheme="forward", f0=f)
     return f, xd, yd, jac

@@ -6,7 +6,13 @@ spectral tools (``_spectral``), the batched Newton iteration and continuation (`
 the Floquet multipliers (``_floquet``).
 """
 
-from magswim.solvers.periodic.orbit import HARMONIC_LEVELS, periodic_orbit
+from magswim.solvers.periodic.orbit import FLOQUET_METHODS, HARMONIC_LEVELS, periodic_orbit
 from magswim.solvers.periodic.result import PeriodicOrbit, raise_for_status
 
-__all__ = ["HARMONIC_LEVELS", "PeriodicOrbit", "periodic_orbit", "raise_for_status"]
+__all__ = [
+    "FLOQUET_METHODS",
+    "HARMONIC_LEVELS",
+    "PeriodicOrbit",
+    "periodic_orbit",
+    "raise_for_status",
+]

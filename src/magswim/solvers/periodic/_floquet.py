@@ -1,9 +1,22 @@
-"""Floquet multipliers of a periodic orbit: the monodromy matrix by a 4th-order Magnus scheme.
+"""Floquet multipliers of a periodic orbit: Hill's method, or the monodromy by a Magnus scheme.
 
-The variational equation ``da/dt = J(t) a`` along the orbit is integrated over one period with
-the 4th-order Magnus exponential, exact for frozen coefficients and so stable for stiff problems.
-The eigenvalues of the monodromy matrix are the Floquet multipliers; ``max |mu| < 1`` means the
-orbit is stable.
+The variational equation ``da/dt = J(t) a`` along a ``T``-periodic orbit has solutions
+``exp(lambda t) p(t)`` with ``p`` periodic; the multipliers are ``mu = exp(lambda T)`` and the
+orbit is stable when ``max |mu| < 1``.
+
+* **Hill's method** (:func:`hill_multipliers`): ``p`` solves ``J p - omega dp/ds = lambda p``,
+  so the exponents are the eigenvalues of minus the harmonic-balance Newton matrix ``omega D -
+  [J_j]`` itself. Each exponent appears with its copies ``lambda + i k omega`` (``k`` integer:
+  the same ``mu``); the truncated matrix resolves the copies whose eigenvectors lie in the low
+  harmonics, i.e. those with the smallest imaginary part, so the ``n`` eigenvalues closest to
+  the real axis (in the strip ``|Im lambda| <= omega/2``) are taken. On the half-wave symmetric
+  grid (odd harmonics) the copies are ``lambda + i (2k + 1) omega`` and the strip is
+  ``|Im lambda - omega| <= omega``. No integration: the eigenvalues of a matrix the solver
+  already has.
+* **Magnus** (:func:`magnus_multipliers`): the monodromy matrix by the 4th-order Magnus
+  exponential over one period, exact for frozen coefficients and so stable for stiff problems;
+  on the symmetric grid ``J`` has period ``T/2`` and the monodromy is the square of the
+  half-period one.
 """
 
 from __future__ import annotations
@@ -12,25 +25,79 @@ import math
 
 import numpy as np
 
-from magswim.solvers.periodic._newton import BLOCK
+from magswim.solvers.periodic._spectral import Grid
+
+#: Parameter points per block of the batched eigenvalue and Magnus computations.
+BLOCK = 1024
 
 
-def floquet_multipliers(jac_nodes: np.ndarray, omega: np.ndarray, n_steps: int) -> np.ndarray:
+def _by_modulus(mu: np.ndarray) -> np.ndarray:
+    order = np.argsort(-np.abs(mu), axis=-1)
+    return np.take_along_axis(mu, order, axis=-1)
+
+
+def hill_multipliers(big: np.ndarray, omega: np.ndarray, grid: Grid) -> np.ndarray:
+    """Floquet multipliers (P, n), by decreasing modulus, from the Newton matrices ``big``
+    (P, Mn, Mn) of the orbits on ``grid`` (frequencies ``omega`` (P,)): Hill's method."""
+    P, N, _ = big.shape
+    n = N // grid.m
+    if P > BLOCK:
+        return np.concatenate(
+            [
+                hill_multipliers(big[i : i + BLOCK], omega[i : i + BLOCK], grid)
+                for i in range(0, P, BLOCK)
+            ]
+        )
+    with np.errstate(all="ignore"):
+        lam = np.full((P, N), np.nan + 0j)
+        finite = np.all(np.isfinite(big), axis=(1, 2))
+        if np.any(finite):
+            lam[finite] = np.linalg.eigvals(-big[finite])
+        centre = omega[:, None] if grid.symmetric else 0.0
+        dist = np.abs(lam.imag - centre)
+        pick = np.argsort(np.nan_to_num(dist, nan=np.inf), axis=-1)[:, :n]
+        lam = np.take_along_axis(lam, pick, axis=-1)
+        period = 2 * np.pi / omega[:, None]
+        # exp(lambda T): the imaginary parts are 2 pi (k + phase), kept exactly by rint
+        turns = lam.imag * period / (2 * np.pi)
+        phase = 2 * np.pi * (turns - np.rint(turns))
+        mu = np.exp(lam.real * period) * np.exp(1j * phase)
+    return _by_modulus(mu)
+
+
+def magnus_multipliers(
+    jac_nodes: np.ndarray, omega: np.ndarray, grid: Grid, n_steps: int
+) -> np.ndarray:
     """Floquet multipliers (P, n), by decreasing modulus, from the Jacobian ``df/da`` at the
-    collocation nodes (P, M, n, n) of orbits of frequency ``omega`` (P,)."""
+    nodes of ``grid`` (P, M, n, n) of orbits of frequency ``omega`` (P,), by the Magnus scheme
+    with ``n_steps`` steps per period."""
+    if grid.symmetric:
+        # J(s + pi) = J(s): the half-period problem in u = 2 s (nodes u_j = 2 pi j/M, rate
+        # d/du = J/(2 omega)); monodromy over T = (monodromy over T/2)^2
+        phi = monodromy(jac_nodes, 2 * omega, max(n_steps // 2, 1))
+        with np.errstate(invalid="ignore", over="ignore"):
+            nu = np.linalg.eigvals(phi)
+        return _by_modulus(nu * nu)
     phi = monodromy(jac_nodes, omega, n_steps)
     with np.errstate(invalid="ignore", over="ignore"):
         mu = np.linalg.eigvals(phi)
-    order = np.argsort(-np.abs(mu), axis=-1)
-    return np.take_along_axis(mu, order, axis=-1)
+    return _by_modulus(mu)
+
+
+def floquet_multipliers(jac_nodes: np.ndarray, omega: np.ndarray, n_steps: int) -> np.ndarray:
+    """Floquet multipliers (P, n) by the Magnus scheme from the Jacobian at the ``M`` (odd)
+    nodes of the whole period (P, M, n, n)."""
+    m = jac_nodes.shape[1]
+    return magnus_multipliers(jac_nodes, omega, Grid((m - 1) // 2, False), n_steps)
 
 
 def monodromy(jac_nodes: np.ndarray, omega: np.ndarray, n_steps: int) -> np.ndarray:
     """Monodromy matrix of ``da/dt = J(t) a`` over one period, (P, n, n).
 
-    ``J`` is known at the collocation nodes (P, M, n, n) and trigonometrically interpolated to the
-    two Gauss points of each of ``n_steps`` steps; each step is the 4th-order Magnus exponential
-    ``exp(h/2 (J1 + J2) + sqrt(3) h^2/12 [J2, J1])`` (exact for constant J: stable when stiff).
+    ``J`` is known at ``M`` equispaced nodes of the period (P, M, n, n) and trigonometrically
+    interpolated (by FFT) to the two Gauss points of each of ``n_steps`` steps; each step is the
+    4th-order Magnus exponential ``exp(h/2 (J1 + J2) + sqrt(3) h^2/12 [J2, J1])`` (exact for
+    constant J: stable when stiff); the steps are multiplied pairwise (a balanced product tree).
     """
     P, m, n, _ = jac_nodes.shape
     if P > BLOCK:
@@ -40,24 +107,28 @@ def monodromy(jac_nodes: np.ndarray, omega: np.ndarray, n_steps: int) -> np.ndar
                 for i in range(0, P, BLOCK)
             ]
         )
-    jh = np.fft.rfft(jac_nodes, axis=1) / m  # (P, K+1, n, n)
+    L = max(int(n_steps), m)  # at least as fine as the nodes (no aliasing)
+    jh = np.fft.rfft(jac_nodes, axis=1)  # (P, K+1, n, n), unnormalised
+    if m % 2 == 0:
+        jh[:, -1] = 0.0  # the Nyquist term of an even grid is not a resolved harmonic
     kk = np.arange(jh.shape[1])
-    w = np.where(kk == 0, 1.0, 2.0)
-    h = 2 * np.pi / n_steps  # in phase s = omega t
+    h = 2 * np.pi / L  # in phase s = omega t
     g = 0.5 / math.sqrt(3.0)
-    centres = (np.arange(n_steps) + 0.5) * h
-    pts = np.stack([centres - g * h, centres + g * h], axis=-1).ravel()  # (2L,)
-    e = np.exp(1j * np.outer(pts, kk)) * w  # (2L, K+1)
-    jq = np.real(np.einsum("qk,pkab->pqab", e, jh)).reshape(P, n_steps, 2, n, n)
-    jq = jq / omega[:, None, None, None, None]  # d/ds = J/omega
-    j1, j2 = jq[:, :, 0], jq[:, :, 1]
+    pad = np.zeros((P, L // 2 + 1, n, n), dtype=complex)
+    jq = []
+    for off in ((0.5 - g) * h, (0.5 + g) * h):  # the two Gauss points of step i: i h + off
+        pad[:, : kk.size] = jh * np.exp(1j * kk * off)[:, None, None] * (L / m)
+        jq.append(np.fft.irfft(pad, n=L, axis=1) / omega[:, None, None, None])  # d/ds = J/omega
+    j1, j2 = jq
     comm = j2 @ j1 - j1 @ j2
     big_omega = 0.5 * h * (j1 + j2) + (math.sqrt(3.0) * h * h / 12.0) * comm
     steps = expm(big_omega)  # (P, L, n, n)
-    phi = np.broadcast_to(np.eye(n), (P, n, n)).copy()
-    for i in range(n_steps):
-        phi = steps[:, i] @ phi
-    return phi
+    size = 1 << (L - 1).bit_length()
+    if size > L:
+        steps = np.concatenate([steps, np.broadcast_to(np.eye(n), (P, size - L, n, n))], axis=1)
+    while steps.shape[1] > 1:
+        steps = steps[:, 1::2] @ steps[:, 0::2]  # later steps multiply from the left
+    return steps[:, 0]
 
 
 def expm(a: np.ndarray) -> np.ndarray:

@@ -1,9 +1,13 @@
 """Batched Newton iteration on the collocation equations, and continuation in ``eps``.
 
-The orbit is represented by its values at ``M = 2K + 1`` equispaced phases ``s_j = 2 pi j/M``.
-The collocation equations ``omega (D a)_j - f(s_j/omega, a_j) = 0`` are solved by Newton's method
-with the Jacobian ``omega D (x) I - blockdiag(df/da(s_j, a_j))``: one dense ``Mn x Mn`` system per
-parameter point, solved batched by LAPACK (``numpy.linalg.solve``), in blocks of ``BLOCK`` points.
+The orbit is represented by its values at the ``M`` nodes ``s_j`` of a
+:class:`~magswim.solvers.periodic._spectral.Grid` (the whole period, or the half period for the
+half-wave symmetric orbits of the paper's field). The collocation equations
+``omega (D (a - a_ref))_j - f(s_j/omega, a_j) = 0`` are solved by Newton's method with the
+Jacobian ``omega I (x) D - [df/da(s_j, a_j)]`` (unknowns ordered component by component: the
+``n x n`` blocks of ``omega D`` are diagonal and the node Jacobians sit on their diagonals): one
+dense ``Mn x Mn`` system per parameter point, solved batched by LAPACK (``numpy.linalg.solve``),
+in blocks of ``BLOCK`` points.
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ import numpy as np
 
 from magswim.errors import SolverStatus
 from magswim.model.shape_dynamics import shape_jacobian
-from magswim.solvers.periodic._spectral import fourier_diff_matrix
+from magswim.solvers.periodic._spectral import Grid
 
 #: Angles beyond this [rad] mean the Newton iteration left the physical orbit: ``DIVERGED``.
 DIVERGENCE_BOUND = 50.0
@@ -21,14 +25,27 @@ DIVERGENCE_BOUND = 50.0
 BLOCK = 1024
 
 
-def linear_guess(dyn, m: int, a0_jac: np.ndarray, a_ref: np.ndarray | None = None) -> np.ndarray:
+def _ref(P: int, n: int, a_ref: np.ndarray | None) -> np.ndarray:
+    return np.zeros((P, n)) if a_ref is None else np.asarray(a_ref, dtype=float).reshape(P, n)
+
+
+def linear_guess(
+    dyn,  # noqa: ANN001
+    m: int | Grid,
+    a0_jac: np.ndarray,
+    a_ref: np.ndarray | None = None,
+) -> np.ndarray:
     """First-order (linear-response) orbit about the straight state ``a_ref`` (P, n; zeros by
     default): ``a_k = g_k/(i k omega - A)`` harmonic by harmonic, with ``A`` the Jacobian of the
-    straight state and ``g(t) = f(t, a_ref)``."""
+    straight state and ``g(t) = f(t, a_ref)``. ``m`` is a :class:`Grid` or an odd number of
+    nodes over the period."""
+    grid = m if isinstance(m, Grid) else Grid((m - 1) // 2, False)
     P, n = dyn.size, dyn.n
-    ref = np.zeros((P, 1, n)) if a_ref is None else np.asarray(a_ref)[:, None, :]
-    s = np.broadcast_to(2 * np.pi * np.arange(m) / m, (P, m))
-    g = dyn.evaluate(s, np.broadcast_to(ref, (P, m, n)).copy())[0]
+    ref = _ref(P, n, a_ref)
+    full = Grid(grid.k, False)  # the forcing's harmonics over the whole period
+    mf = full.m
+    s = np.broadcast_to(full.s, (P, mf))
+    g = dyn.evaluate(s, np.broadcast_to(ref[:, None, :], (P, mf, n)).copy())[0]
     gh = np.fft.rfft(g, axis=1)  # (P, K+1, n)
     kk = np.arange(gh.shape[1])
     lhs = 1j * kk[None, :, None, None] * dyn.omega[:, None, None, None] * np.eye(n) - a0_jac[
@@ -37,15 +54,55 @@ def linear_guess(dyn, m: int, a0_jac: np.ndarray, a_ref: np.ndarray | None = Non
     try:
         ah = np.linalg.solve(lhs, gh[..., None])[..., 0]
     except np.linalg.LinAlgError:
-        return np.broadcast_to(ref, (P, m, n)).copy()
+        return np.broadcast_to(ref[:, None, :], (P, grid.m, n)).copy()
     ah[~np.isfinite(ah)] = 0.0
-    return ref + np.fft.irfft(ah, n=m, axis=1)
+    if grid.symmetric:  # the odd harmonics only (the forcing has no others)
+        return grid.nodes_from(ah / mf, ref)
+    return ref[:, None, :] + np.fft.irfft(ah, n=mf, axis=1)
 
 
-def newton(dyn, a: np.ndarray, *, max_iter: int, tol: float):
+class _Operator:
+    """The pieces of the Newton matrix that do not depend on the point: ``I (x) D``, and where
+    the node Jacobians go in it (the diagonal of block ``(c, e)`` starts at flat position
+    ``c M N + e M`` and has stride ``N + 1``, ``N = Mn``: a basic slice, no fancy indexing)."""
+
+    def __init__(self, grid: Grid, n: int) -> None:
+        m = grid.m
+        self.m, self.n = m, n
+        self.d = grid.diff
+        self.dn = np.kron(np.eye(n), self.d)  # component-major: index c*m + j
+        N = n * m
+        self.starts = [(c, e, c * m * N + e * m) for c in range(n) for e in range(n)]
+
+
+def newton_matrix(op: _Operator, omega: np.ndarray, jac: np.ndarray) -> np.ndarray:
+    """``omega I (x) D - [J_j]`` (P, Mn, Mn) from the node Jacobians ``jac`` (P, M, n, n)."""
+    P = jac.shape[0]
+    N = op.n * op.m
+    big = np.multiply(omega[:, None, None], op.dn)
+    flat = big.reshape(P, N * N)
+    for c, e, start in op.starts:
+        flat[:, start : start + (op.m - 1) * (N + 1) + 1 : N + 1] -= jac[:, :, c, e]
+    return big
+
+
+def newton(
+    dyn,  # noqa: ANN001
+    a: np.ndarray,
+    *,
+    max_iter: int,
+    tol: float,
+    grid: Grid | None = None,
+    a_ref: np.ndarray | None = None,
+):  # noqa: ANN201
     """Batched Newton iteration on the collocation equations. Returns node values, a status
-    array (SUCCESS / NOT_CONVERGED / DIVERGED / NON_FINITE), iterations, residual, nfev."""
+    array (SUCCESS / NOT_CONVERGED / DIVERGED / NON_FINITE), iterations, residual, nfev.
+
+    ``grid`` defaults to the full-period grid of ``a.shape[1]`` (odd) nodes; ``a_ref`` (P, n) is
+    the straight state the symmetric orbit is antisymmetric about (zeros by default)."""
     P, m, n = a.shape
+    grid = Grid((m - 1) // 2, False) if grid is None else grid
+    ref = _ref(P, n, a_ref)
     if P > BLOCK:  # blocks keep the Newton matrices in cache (and memory bounded)
         parts = [
             newton(
@@ -53,6 +110,8 @@ def newton(dyn, a: np.ndarray, *, max_iter: int, tol: float):
                 a[i : i + BLOCK],
                 max_iter=max_iter,
                 tol=tol,
+                grid=grid,
+                a_ref=ref[i : i + BLOCK],
             )  # fmt: skip
             for i in range(0, P, BLOCK)
         ]
@@ -63,78 +122,78 @@ def newton(dyn, a: np.ndarray, *, max_iter: int, tol: float):
             np.concatenate([q[3] for q in parts]),
             sum(q[4] for q in parts),
         )
-    s_nodes = 2 * np.pi * np.arange(m) / m
-    d = fourier_diff_matrix(m)
-    dn = np.kron(d, np.eye(n))
+    op = _Operator(grid, n)
     a = a.copy()
     status = np.full(P, SolverStatus.NOT_CONVERGED, dtype=object)
     iters = np.zeros(P, dtype=int)
     resid = np.full(P, np.inf)
     active = np.arange(P)
     nfev = 0
-    blk = np.arange(m)[:, None] * n + np.arange(n)[None, :]  # (m, n) indices
-    rows = blk[:, :, None]
-    cols = blk[:, None, :]
+    sub, aa, rr = dyn, a, ref
+    s = np.broadcast_to(grid.s, (P, m))
     for it in range(1, max_iter + 1):
-        if active.size == 0:
-            break
-        sub = dyn.subset(active)
-        aa = a[active]
-        s = np.broadcast_to(s_nodes, (active.size, m))
         f, _, _, jac = shape_jacobian(sub, s, aa)
         nfev += active.size * m * (n + 1)
-        om = sub.omega[:, None, None]
-        r = om * np.einsum("jk,pkc->pjc", d, aa) - f
+        om = sub.omega
+        r = om[:, None, None] * (op.d @ (aa - rr[:, None, :])) - f
         resid[active] = np.max(np.abs(r), axis=(1, 2))
-        big = om * dn[None]
-        big = np.array(np.broadcast_to(big, (active.size,) + dn.shape))
-        big[:, rows, cols] -= jac
-        bad = ~np.all(np.isfinite(big), axis=(1, 2)) | ~np.all(np.isfinite(r), axis=(1, 2))
-        delta = np.zeros_like(r)
-        ok = ~bad
-        if np.any(ok):
-            try:
-                delta[ok] = np.linalg.solve(big[ok], r[ok].reshape(-1, m * n, 1)).reshape(-1, m, n)
-            except np.linalg.LinAlgError:
-                for i in np.flatnonzero(ok):
-                    try:
-                        delta[i] = np.linalg.solve(big[i], r[i].ravel()).reshape(m, n)
-                    except np.linalg.LinAlgError:
-                        bad[i] = True
+        big = newton_matrix(op, om, jac)
+        rhs = r.transpose(0, 2, 1).reshape(-1, n * m, 1)
+        bad = ~(np.isfinite(jac).all(axis=(1, 2, 3)) & np.isfinite(rhs).all(axis=(1, 2)))
+        if np.any(bad):
+            big[bad] = np.eye(n * m)
+            rhs[bad] = 0.0
+        try:
+            delta = np.linalg.solve(big, rhs)
+        except np.linalg.LinAlgError:
+            delta = np.zeros_like(rhs)
+            for i in range(big.shape[0]):
+                try:
+                    delta[i] = np.linalg.solve(big[i], rhs[i])
+                except np.linalg.LinAlgError:
+                    bad[i] = True
+        delta = delta.reshape(-1, n, m).transpose(0, 2, 1)
         step = np.max(np.abs(delta), axis=(1, 2))
         scale = np.where(step > 1.0, 1.0 / np.maximum(step, 1e-300), 1.0)  # trust region 1 rad
         aa = aa - scale[:, None, None] * delta
         a[active] = aa
         iters[active] = it
         size = np.max(np.abs(aa), axis=(1, 2))
-        nonfinite = bad | ~np.all(np.isfinite(aa), axis=(1, 2))
+        nonfinite = bad | ~np.isfinite(size)
         diverged = ~nonfinite & (size > DIVERGENCE_BOUND)
         converged = ~nonfinite & ~diverged & (step <= tol * np.maximum(size, 1e-3)) & (scale == 1)
-        status[active[nonfinite]] = SolverStatus.NON_FINITE
-        status[active[diverged]] = SolverStatus.DIVERGED
-        status[active[converged]] = SolverStatus.SUCCESS
-        active = active[~(nonfinite | diverged | converged)]
+        done = nonfinite | diverged | converged
+        if np.any(done):
+            status[active[nonfinite]] = SolverStatus.NON_FINITE
+            status[active[diverged]] = SolverStatus.DIVERGED
+            status[active[converged]] = SolverStatus.SUCCESS
+            keep = np.flatnonzero(~done)
+            if keep.size == 0:
+                break
+            active = active[keep]
+            sub, aa, rr, s = dyn.subset(active), aa[keep], rr[keep], s[keep]
     return a, status, iters, resid, nfev
 
 
 def continuation(
     dyn,  # noqa: ANN001
-    m: int,
+    m: int | Grid,
     a0_jac: np.ndarray,
     max_iter: int,
     tol: float,
     a_ref: np.ndarray | None = None,
 ):  # noqa: ANN201
     """Newton by continuation in ``eps`` (``eps/4, eps/2, 3 eps/4, eps``) for failed points."""
-    ref = np.zeros((dyn.size, 1, dyn.n)) if a_ref is None else np.asarray(a_ref)[:, None, :]
+    grid = m if isinstance(m, Grid) else Grid((m - 1) // 2, False)
+    ref = _ref(dyn.size, dyn.n, a_ref)[:, None, :]
     eps_full = dyn.p["eps"] if hasattr(dyn, "p") else dyn.params["eps"]
     a = None
     nfev = 0
     prev = 1.0
     for frac in (0.25, 0.5, 0.75, 1.0):
         d = dyn.with_eps(eps_full * frac)
-        a0 = linear_guess(d, m, a0_jac, a_ref) if a is None else ref + (a - ref) * (frac / prev)
-        a, st, it, rs, nf = newton(d, a0, max_iter=max_iter, tol=tol)
+        a0 = linear_guess(d, grid, a0_jac, a_ref) if a is None else ref + (a - ref) * (frac / prev)
+        a, st, it, rs, nf = newton(d, a0, max_iter=max_iter, tol=tol, grid=grid, a_ref=a_ref)
         nfev += nf
         prev = frac
         a = np.where((st == SolverStatus.SUCCESS)[:, None, None], a, a0)

@@ -52,20 +52,26 @@ from magswim import _validation as check
 from magswim.errors import ParameterError, SolverStatus
 from magswim.model.chain import ChainModel
 from magswim.model.shape_dynamics import (
+    GenericShapeDynamics,
     TwoLinkShapeDynamics,
     linearly_stable,
     shape_dynamics,
     shape_jacobian,
     straight_state_eigenvalues,
 )
-from magswim.solvers.periodic._floquet import floquet_multipliers
+from magswim.solvers.periodic._floquet import hill_multipliers, magnus_multipliers
+from magswim.solvers.periodic._newton import _Operator, linear_guess, newton, newton_matrix
 from magswim.solvers.periodic._newton import continuation as eps_continuation
-from magswim.solvers.periodic._newton import linear_guess, newton
-from magswim.solvers.periodic._spectral import fourier_diff_matrix, resample, spectral_tail
+from magswim.solvers.periodic._spectral import Grid
 from magswim.solvers.periodic.result import PeriodicOrbit
 
-#: Numbers of harmonics ``K`` tried in turn by the adaptive solver (``M = 2K + 1`` nodes).
+#: Numbers of harmonics ``K`` tried by the adaptive solver (``M = 2K + 1`` nodes, or ``M = K``
+#: nodes of the half period for the half-wave symmetric orbits of the paper's field).
 HARMONIC_LEVELS = (8, 12, 16, 24, 32, 48, 64)
+
+#: Floquet methods: ``"hill"`` (eigenvalues of the harmonic-balance Newton matrix) and
+#: ``"magnus"`` (monodromy matrix by a 4th-order Magnus integration of the variational equation).
+FLOQUET_METHODS = ("hill", "magnus")
 
 #: Stated accuracy of ``X``: a point whose error estimate exceeds
 #: ``max(X_RTOL |X|, X_ATOL eps^2 l)`` gets ``SolverStatus.INACCURATE`` (``docs/reliability.md``).
@@ -77,6 +83,11 @@ X_ATOL = 1e-14
 #: two; elsewhere it is far below ``X_RTOL``).
 CHECK_RATIO = 1e-3
 
+#: Safety factor of the predicted number of harmonics: a point that is not resolved at the first
+#: level jumps to the first level whose tail, extrapolated geometrically from the coarse
+#: spectrum, is below ``PREDICT_SAFETY * tail_tol`` (then checked there as usual).
+PREDICT_SAFETY = 0.1
+
 
 @dataclass
 class _Work:
@@ -85,6 +96,7 @@ class _Work:
     P: int
     n: int
     k_max: int
+    symmetric: bool = False
     status: np.ndarray = field(init=False)
     n_harmonics: np.ndarray = field(init=False)
     tail: np.ndarray = field(init=False)
@@ -110,6 +122,19 @@ def _levels(n_harmonics: int | None, max_harmonics: int) -> tuple[int, ...]:
         return (check.integer("n_harmonics", n_harmonics, minimum=1),)
     max_harmonics = check.integer("max_harmonics", max_harmonics, minimum=HARMONIC_LEVELS[0])
     return tuple(k for k in HARMONIC_LEVELS if k <= max_harmonics)
+
+
+def _half_wave_symmetric(dyn) -> bool:  # noqa: ANN001
+    """Whether the orbits have the half-wave symmetry ``a(s + pi) - a_ref = -(a(s) - a_ref)``.
+
+    In the paper's field ``B = b_x (1, eps sin s)`` the phase shift ``s -> s + pi`` is the mirror
+    image ``y -> -y`` of the field, under which ``(theta, phi) -> -(theta, phi)`` (``theta``
+    modulo ``2 pi``) and ``f(s + pi, -a) = -f(s, a)``: the orbit that continues the straight
+    state (``a_ref = 0`` or ``(pi, 0)``, both mirror-invariant) is antisymmetric. Waveform fields
+    and N-link chains (any joint law) use the full period."""
+    if isinstance(dyn, TwoLinkShapeDynamics):
+        return dyn.wave is None
+    return isinstance(dyn, GenericShapeDynamics) and dyn.model is None and dyn.wave is None
 
 
 def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
@@ -140,17 +165,35 @@ def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa:
     return unstable, a0_jac
 
 
-def _guess_nodes(guess: PeriodicOrbit, todo: np.ndarray, k: int, P: int, n: int) -> np.ndarray:
-    """Node values at ``M = 2k + 1`` phases from a warm-start orbit's Fourier coefficients."""
+def _guess_coefficients(guess: PeriodicOrbit, todo: np.ndarray, P: int, n: int) -> np.ndarray:
+    """Fourier coefficients of a warm-start orbit at the points ``todo``."""
     gc = np.asarray(guess.coefficients).reshape((-1,) + guess.coefficients.shape[-2:])
     if gc.shape[0] != P or gc.shape[-1] != n:
         raise ParameterError("guess", gc.shape, f"an orbit of the same batch ({P} points)")
-    m = 2 * k + 1
-    gcs = gc[todo]
-    kk = min(gcs.shape[1] - 1, k)
-    c = np.zeros((todo.size, k + 1, n), dtype=complex)
-    c[:, : kk + 1] = gcs[:, : kk + 1]
-    return np.fft.irfft(c * m, n=m, axis=1)
+    return gc[todo]
+
+
+def _predict_level(c: np.ndarray, li: int, levels: tuple[int, ...], tail_tol: float) -> np.ndarray:
+    """Index of the level to go to (P,) for orbits not resolved at level ``li``, from their
+    coefficients ``c`` (P, K + 1, n): the tail extrapolated with the geometric decay rate
+    measured between the middle and the top of the spectrum (the orbit is analytic, its
+    harmonics decay geometrically); at least the next level."""
+    e = np.max(np.abs(c), axis=-1)[:, 1:]  # (P, K): harmonics 1..K
+    k = e.shape[1]
+    km = k // 2
+    top = np.max(e, axis=1)
+    tail = np.max(e[:, -2:], axis=1)
+    mid = np.max(e[:, km - 2 : km], axis=1)
+    nxt = np.full(c.shape[0], li + 1)
+    with np.errstate(all="ignore"):
+        rate = (tail / mid) ** (1.0 / (k - km))
+        ok = np.isfinite(rate) & (rate < 1) & (top > 0)
+        target = PREDICT_SAFETY * tail_tol
+        choice = np.full(c.shape[0], len(levels) - 1)
+        for j in range(len(levels) - 1, li, -1):
+            pred = tail / top * rate ** (levels[j] - levels[li])
+            choice = np.where(pred <= target, j, choice)
+    return np.where(ok, np.maximum(choice, li + 1), nxt)
 
 
 def _solve_levels(
@@ -167,47 +210,52 @@ def _solve_levels(
     max_iter: int,
     continuation: bool,
 ) -> None:
-    """Newton at each number of harmonics in turn; a point is accepted at the first level whose
-    spectral tail is below ``tail_tol`` (its nodes go into ``work.nodes``)."""
+    """Newton at the first number of harmonics; a point is accepted at the first level whose
+    spectral tail is below ``tail_tol`` (its nodes go into ``work.nodes``). A point not resolved
+    at the first level jumps to the level predicted from its spectrum (:func:`_predict_level`),
+    warm-started from its orbit; one not resolved there goes up one level at a time."""
     batched = isinstance(dyn, TwoLinkShapeDynamics) or dyn.model is None
-    prev_nodes = np.zeros((0, 1, work.n))
+    sym = work.symmetric
+    # pending[level index] = list of (point indices, coefficients or None for a linear guess)
+    pending: dict[int, list[tuple[np.ndarray, np.ndarray | None]]] = {0: [(todo, None)]}
     for li, k in enumerate(levels):
-        if todo.size == 0:
-            break
-        m = 2 * k + 1
+        chunks = pending.pop(li, [])
+        if not chunks:
+            continue
+        grid = Grid(k, sym)
+        todo = np.concatenate([c[0] for c in chunks])
         sub = dyn.subset(todo)
-        if li == 0:
-            a0 = (
-                _guess_nodes(guess, todo, k, work.P, work.n)
-                if guess is not None
-                else linear_guess(sub, m, a0_jac[todo], work.a_ref[todo])
-            )
-        else:
-            a0 = resample(prev_nodes, m)
-        a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol)
+        ref = work.a_ref[todo]
+        parts = []
+        for idx, coef in chunks:
+            if coef is not None:
+                parts.append(grid.nodes_from(coef, work.a_ref[idx]))
+            elif li == 0 and guess is not None:
+                gc = _guess_coefficients(guess, idx, work.P, work.n)
+                parts.append(grid.nodes_from(gc, work.a_ref[idx]))
+            else:
+                parts.append(linear_guess(dyn.subset(idx), grid, a0_jac[idx], work.a_ref[idx]))
+        a0 = np.concatenate(parts)
+        a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol, grid=grid, a_ref=ref)
         work.nfev += nf
         if continuation and li == 0 and batched:
             fail = np.flatnonzero(st != SolverStatus.SUCCESS)
             if fail.size:
                 a_c, st_c, it_c, rs_c, nf_c = eps_continuation(
-                    sub.subset(fail),
-                    m,
-                    a0_jac[todo[fail]],
-                    max_iter,
-                    newton_tol,
-                    work.a_ref[todo[fail]],
+                    sub.subset(fail), grid, a0_jac[todo[fail]], max_iter, newton_tol, ref[fail]
                 )
                 work.nfev += nf_c
                 a[fail], st[fail], it[fail], rs[fail] = a_c, st_c, it_c, rs_c
         ok = st == SolverStatus.SUCCESS
+        coef = grid.coefficients(a, ref)
         tl = np.full(todo.size, np.inf)
-        tl[ok] = spectral_tail(a[ok])
+        tl[ok] = grid.tail(a[ok], ref[ok])
         last = li == len(levels) - 1
         accept = ok & ((tl <= tail_tol) | last)
         idx = todo[accept]
         for j, i in zip(np.flatnonzero(accept), idx, strict=True):
             work.nodes[int(i)] = a[j]
-        work.n_harmonics[idx] = k
+        work.n_harmonics[idx] = grid.k
         work.tail[idx] = tl[accept]
         work.iterations[todo] = it
         work.residual[todo] = rs
@@ -216,43 +264,64 @@ def _solve_levels(
         if last and adaptive:
             # accepted at the finest level but the tail is still too large: not converged
             work.status[idx[tl[accept] > tail_tol]] = SolverStatus.NOT_CONVERGED
-        # points that converged with too large a tail go up a level from their orbit; points
-        # that failed go up from the linear guess interpolated (the finer grid may resolve them)
-        up = ~accept
-        prev_nodes = np.where(ok[up, None, None], a[up], 0.0)
-        failed_up = ~ok[up]
-        if np.any(failed_up):
-            again = todo[up][failed_up]
-            prev_nodes[failed_up] = linear_guess(
-                dyn.subset(again), m, a0_jac[again], work.a_ref[again]
+        if last:
+            break
+        # converged with too large a tail: to the predicted level (from the first level) or
+        # the next, from their orbit; failed: the next level from the linear guess
+        up = np.flatnonzero(ok & ~accept)
+        if up.size:
+            target = (
+                _predict_level(coef[up], li, levels, tail_tol)
+                if li == 0
+                else np.full(up.size, li + 1)
             )
-        todo = todo[up]
+            for lj in np.unique(target):
+                sel = up[target == lj]
+                pending.setdefault(int(lj), []).append((todo[sel], coef[sel]))
+        failed = np.flatnonzero(~ok)
+        if failed.size:
+            pending.setdefault(li + 1, []).append((todo[failed], None))
 
 
-def _drift(sub, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray):  # noqa: ANN001, ANN202
+def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray):  # noqa: ANN001, ANN202
     """Displacements ``X, Y`` per cycle of orbits ``a`` (P, M, n), the scale ``T mean|integrand|``
     of the mean that gives ``X`` (for the cancellation test), the rounding error of ``X`` (machine
     epsilon times the sizes of the terms that cancel) and the Jacobian at the nodes.
 
     Two-link closed form: ``X = oint (G_x(a) - G_x(a_ref)) . da`` with the spectral derivative
     (see :meth:`TwoLinkShapeDynamics.lab_velocity_gain`): no O(eps) oscillation to cancel.
-    Otherwise ``X = T mean_j xdot_j`` (trapezoid rule, spectrally exact).
+    Otherwise ``X = T mean_j xdot_j`` (trapezoid rule, spectrally exact). On a half-wave
+    symmetric grid the integrand is the same on both halves (``xdot`` is mirror-invariant), so
+    the mean over the half period is the mean over the period, and ``Y = 0`` exactly (``ydot``
+    changes sign).
     """
-    m = a.shape[1]
-    s = np.broadcast_to(2 * np.pi * np.arange(m) / m, (a.shape[0], m))
+    s = np.broadcast_to(grid.s, (a.shape[0], grid.m))
     f, xd, yd, jac = shape_jacobian(sub, s, a)
     rounding = period * np.mean(np.abs(xd), axis=1)
     if isinstance(sub, TwoLinkShapeDynamics):
-        adot = sub.omega[:, None, None] * np.einsum("jk,pkc->pjc", fourier_diff_matrix(m), a)
+        adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
         gx, gy = sub.lab_velocity_gain(a)
         gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
         xd = np.sum((gx - gx0) * adot, axis=-1)
         yd = np.sum((gy - gy0) * adot, axis=-1)
         rounding = period * np.mean(np.sum(np.abs(gx) * np.abs(adot), axis=-1), axis=1)
     X = period * np.mean(xd, axis=1)
-    Y = period * np.mean(yd, axis=1)
+    Y = np.zeros_like(X) if grid.symmetric else period * np.mean(yd, axis=1)
     scale = period * np.mean(np.abs(xd), axis=1)
     return X, Y, scale, np.finfo(float).eps * rounding, jac
+
+
+def hill_harmonics(k: int) -> int:
+    """Harmonics of the Hill matrix for an orbit resolved with ``k``: ``max(8, k/2)``.
+
+    The central Floquet exponents are eigenvalues of the Galerkin truncation of Hill's operator;
+    their error is of second order in the truncated part of the eigenvector, whose harmonics
+    decay like the orbit's. At ``k/2`` those are about ``sqrt(tail_tol) ~ 1e-6`` of the largest
+    (the orbit's spectrum decays geometrically and reaches ``tail_tol`` at ``k``), so the
+    exponents are accurate to about ``tail_tol``: measured ``<= 1e-11`` relative in the
+    multipliers on the test suite's cases (``tests/solvers/test_floquet.py``), at an eighth of
+    the cost of the eigenvalues of the full matrix."""
+    return max(min(8, k), k // 2)
 
 
 def _length_scale(dyn) -> np.ndarray:  # noqa: ANN001
@@ -269,6 +338,7 @@ def _length_scale(dyn) -> np.ndarray:  # noqa: ANN001
 def _drift_and_stability(  # noqa: ANN202
     dyn,  # noqa: ANN001
     work: _Work,
+    floquet: str,
     floquet_steps: int | None,
     newton_tol: float,
     max_iter: int,
@@ -276,9 +346,9 @@ def _drift_and_stability(  # noqa: ANN202
     """Displacements per cycle, Fourier coefficients and Floquet multipliers of the accepted
     orbits (grouped by their number of harmonics); marks unstable, non-finite and inaccurate
     orbits. Where the drift is a small difference (``|X| < CHECK_RATIO T mean|integrand|``,
-    e.g. ``omega -> 0`` or ``omega -> infinity``) the orbit is solved again on ``M + 8`` nodes
-    and ``|X - X'|`` is the error estimate; above ``max(X_RTOL |X|, X_ATOL eps^2 l)`` the point
-    is ``INACCURATE``."""
+    e.g. ``omega -> 0`` or ``omega -> infinity``) the orbit is solved again with 4 more
+    harmonics and ``|X - X'|`` is the error estimate; above ``max(X_RTOL |X|, X_ATOL eps^2 l)``
+    the point is ``INACCURATE``."""
     P, n = work.P, work.n
     period = 2 * np.pi / dyn.omega
     X = np.full(P, np.nan)
@@ -291,28 +361,47 @@ def _drift_and_stability(  # noqa: ANN202
         by_level.setdefault(int(work.n_harmonics[i]), []).append(i)
     for k, pts in by_level.items():
         pts_a = np.array(sorted(pts))
-        m = 2 * k + 1
+        grid = Grid(k, work.symmetric)
         a = np.stack([work.nodes[int(i)] for i in pts_a])
+        ref = work.a_ref[pts_a]
         sub = dyn.subset(pts_a)
-        Xp, Yp, scale, rounding, jac = _drift(sub, a, work.a_ref[pts_a], period[pts_a])
+        Xp, Yp, scale, rounding, jac = _drift(sub, grid, a, ref, period[pts_a])
         X[pts_a], Y[pts_a] = Xp, Yp
-        work.nfev += pts_a.size * m * (n + 1)
+        work.nfev += pts_a.size * grid.m * (n + 1)
         err = np.nan_to_num(rounding, nan=np.inf)
         check_pts = np.flatnonzero(np.abs(Xp) < CHECK_RATIO * scale)
         if check_pts.size:
             sub2 = sub.subset(check_pts)
+            grid2 = Grid(k + 4, work.symmetric)
+            ref2 = ref[check_pts]
             a2, st2, _, _, nf2 = newton(
-                sub2, resample(a[check_pts], m + 8), max_iter=max_iter, tol=newton_tol
+                sub2,
+                grid.resample(a[check_pts], ref2, grid2),
+                max_iter=max_iter,
+                tol=newton_tol,
+                grid=grid2,
+                a_ref=ref2,
             )
             work.nfev += nf2
-            X2 = _drift(sub2, a2, work.a_ref[pts_a[check_pts]], period[pts_a[check_pts]])[0]
+            X2 = _drift(sub2, grid2, a2, ref2, period[pts_a[check_pts]])[0]
             d = np.where(st2 == SolverStatus.SUCCESS, np.abs(X2 - Xp[check_pts]), np.inf)
             err[check_pts] = np.maximum(err[check_pts], d)
         work.X_error[pts_a] = err
         inaccurate = ~(err <= np.maximum(X_RTOL * np.abs(Xp), X_ATOL * lscale[pts_a]))
-        coeffs[pts_a, : k + 1] = np.fft.rfft(a, axis=1) / m
-        steps = floquet_steps if floquet_steps is not None else max(4 * m, 64)
-        mu = floquet_multipliers(jac, sub.omega, steps)
+        coeffs[pts_a, : grid.k + 1] = grid.coefficients(a, ref)
+        if floquet == "hill":
+            gh = Grid(hill_harmonics(grid.k), work.symmetric)
+            jh = jac
+            if gh.k < grid.k:
+                ah = grid.resample(a, ref, gh)
+                jh = shape_jacobian(sub, np.broadcast_to(gh.s, (pts_a.size, gh.m)), ah)[3]
+                work.nfev += pts_a.size * gh.m * (n + 1)
+            big = newton_matrix(_Operator(gh, n), sub.omega, jh)
+            mu = hill_multipliers(big, sub.omega, gh)
+        else:
+            full = 2 * grid.k + 1
+            steps = floquet_steps if floquet_steps is not None else max(4 * full, 64)
+            mu = magnus_multipliers(jac, sub.omega, grid, steps)
         mult[pts_a] = mu
         finite = np.all(np.isfinite(mu), axis=-1) & np.isfinite(X[pts_a])
         work.status[pts_a[finite & inaccurate]] = SolverStatus.INACCURATE
@@ -335,7 +424,9 @@ def periodic_orbit(
     guess: PeriodicOrbit | None = None,
     continuation: bool = True,
     fast: bool = True,
+    floquet: str = "hill",
     floquet_steps: int | None = None,
+    symmetry: bool = True,
 ) -> PeriodicOrbit:
     """Periodic steady state of ``model`` by harmonic balance and Newton's method.
 
@@ -363,8 +454,16 @@ def periodic_orbit(
         in ``eps`` (from ``eps/4`` up).
     fast
         Use the closed-form two-link shape dynamics when the model allows it.
+    floquet
+        How the Floquet multipliers are computed: ``"hill"`` (default: Hill's method, the
+        eigenvalues ``lambda`` of the harmonic-balance Newton matrix in the strip of the
+        physical exponents, ``mu = exp(lambda T)``) or ``"magnus"`` (the monodromy matrix by a
+        4th-order Magnus integration of the variational equation).
     floquet_steps
-        Magnus steps for the monodromy matrix (default ``max(4 M, 64)``).
+        Magnus steps per period for ``floquet="magnus"`` (default ``max(4 (2K + 1), 64)``).
+    symmetry
+        Use the half-wave symmetry of the paper's field (odd harmonics on the half period: half
+        the unknowns) where it applies; ``False`` solves on the whole period.
 
     Returns
     -------
@@ -390,9 +489,12 @@ def periodic_orbit(
     tail_tol = check.in_range("tail_tol", tail_tol, 1e-16, 1e-2)
     newton_tol = check.in_range("newton_tol", newton_tol, 1e-16, 1e-3)
     max_iter = check.integer("max_iter", max_iter, minimum=1)
+    if floquet not in FLOQUET_METHODS:
+        raise ParameterError("floquet", floquet, f"one of {FLOQUET_METHODS}")
     levels = _levels(n_harmonics, max_harmonics)
     dyn = shape_dynamics(model, fast=fast)
-    work = _Work(dyn.size, dyn.n, levels[-1])
+    sym = bool(symmetry) and _half_wave_symmetric(dyn)
+    work = _Work(dyn.size, dyn.n, max(Grid(k, sym).k for k in levels), sym)
     with np.errstate(all="ignore"):  # overflow in a runaway shows as a status, not a warning
         unstable, a0_jac = _straight_state(dyn, work)
         _solve_levels(
@@ -409,7 +511,7 @@ def periodic_orbit(
             continuation=continuation,
         )
         X, Y, period, coeffs, mult = _drift_and_stability(
-            dyn, work, floquet_steps, newton_tol, max_iter
+            dyn, work, floquet, floquet_steps, newton_tol, max_iter
         )
     batch_shape = model.batch_shape
 
@@ -431,7 +533,9 @@ def periodic_orbit(
         residual=shaped(work.residual),
         nfev=int(work.nfev),
         X_error=shaped(work.X_error),
+        floquet=floquet,
+        symmetric=sym,
     )
 
 
-__all__ = ["HARMONIC_LEVELS", "periodic_orbit"]
+__all__ = ["FLOQUET_METHODS", "HARMONIC_LEVELS", "periodic_orbit"]

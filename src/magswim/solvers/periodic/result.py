@@ -44,6 +44,12 @@ class PeriodicOrbit:
     X_error
         Error estimate of ``X`` [length]: rounding of the mean, and where the drift is a small
         difference the change of ``X`` on a second set of nodes (``None`` if not computed).
+    floquet
+        How ``floquet_multipliers`` were computed: ``"hill"`` (eigenvalues of the
+        harmonic-balance Newton matrix) or ``"magnus"`` (Magnus integration of the monodromy).
+    symmetric
+        The orbits were solved with the half-wave symmetry of the paper's field (odd harmonics;
+        the even ones in ``coefficients`` are exactly zero, ``Y = 0``).
     """
 
     X: np.ndarray
@@ -59,6 +65,8 @@ class PeriodicOrbit:
     residual: np.ndarray
     nfev: int = 0
     X_error: np.ndarray | None = None
+    floquet: str = "hill"
+    symmetric: bool = False
 
     @property
     def status_codes(self) -> np.ndarray:
