@@ -72,3 +72,41 @@ def test_fourier_waveform_closed_form_agrees_with_generic_core_and_paper_field()
         shape_dynamics(paper).evaluate(s, a), shape_dynamics(as_series).evaluate(s, a), strict=True
     ):
         np.testing.assert_allclose(u, v, rtol=1e-14, atol=1e-15)
+
+
+def test_analytic_jacobian_matches_complex_step():
+    """The closed-form df/da (evaluate_jacobian, used by the Newton solver) against complex-step
+    differentiation of the rates (exact to rounding, an independent derivative)."""
+    from magswim.model.shape_dynamics import shape_jacobian
+    from magswim.parameters.field import FourierField
+
+    rng = np.random.default_rng(2)
+    p = 5
+    params = dict(
+        l1=rng.uniform(0.5, 2, p),
+        l2=rng.uniform(0.5, 2, p),
+        c_t=rng.uniform(0.5, 2, p),
+        c_n=rng.uniform(0.5, 3, p),
+        h1=rng.uniform(-1, 1, p),
+        h2=rng.uniform(0.2, 1, p),
+        k=rng.uniform(-0.3, 1, p),
+        b_x=rng.uniform(0.5, 2, p),
+        eps=rng.uniform(0, 1, p),
+        omega=rng.uniform(0.1, 10, p),
+    )
+    waveform = ChainModel.dimensionless(
+        alpha=4.0, beta=0.3, field=FourierField(1.0, 1.3, by_sin=[0.3, 0.1], bx_cos=[0.0, 0.08])
+    )
+    for dyn in (TwoLinkShapeDynamics(**params), shape_dynamics(waveform)):
+        s = rng.uniform(0, 2 * np.pi, (dyn.size, 7))
+        a = rng.uniform(-2, 2, (dyn.size, 7, 2))
+        f, xd, yd, jac = shape_jacobian(dyn, s, a)
+        for u, v in zip((f, xd, yd), dyn.evaluate(s, a), strict=True):
+            np.testing.assert_array_equal(u, v)
+        h = 1e-30
+        for j in range(2):
+            z = a.astype(complex)
+            z[..., j] += 1j * h
+            cs = dyn.evaluate(s, z)[0].imag / h
+            # two exact derivatives of the same function: rounding of O(10) entries
+            np.testing.assert_allclose(jac[..., j], cs, rtol=1e-12, atol=1e-12)

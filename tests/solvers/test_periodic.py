@@ -236,3 +236,79 @@ def test_fourier_field_orbit_matches_time_marching_single_and_batched():
         np.testing.assert_allclose(orbit.X[i], march_gait(model).X, rtol=1e-8)
         # the batch and the single-point solve are the same computation
         np.testing.assert_allclose(orbit.X[i], periodic_orbit(model).X, rtol=1e-12)
+
+
+# ---------------------------------------------------------------- half-wave symmetric grid
+def test_antiperiodic_differentiation_is_exact_for_odd_harmonics():
+    from magswim.solvers.periodic._spectral import antiperiodic_diff_matrix
+
+    m = 12  # odd harmonics 1..11 on the half period
+    s = np.pi * np.arange(m) / m
+    f = np.sin(3 * s) + 0.5 * np.cos(11 * s) - np.cos(s)
+    df = 3 * np.cos(3 * s) - 5.5 * np.sin(11 * s) + np.sin(s)
+    np.testing.assert_allclose(antiperiodic_diff_matrix(m) @ f, df, atol=1e-12)
+
+
+def test_symmetric_grid_resampling_round_trip():
+    from magswim.solvers.periodic._spectral import Grid
+
+    ref = np.array([[np.pi, 0.0]])  # the flipped straight state: antisymmetric about it
+    coarse, fine, full = Grid(8, True), Grid(16, True), Grid(12, False)
+
+    def orbit(s):
+        return ref[:, None, :] + np.stack([0.3 * np.sin(s), 0.1 * np.cos(5 * s)], -1)[None]
+
+    a = orbit(coarse.s)
+    np.testing.assert_allclose(coarse.resample(a, ref, fine), orbit(fine.s), atol=1e-14)
+    np.testing.assert_allclose(coarse.resample(a, ref, full), orbit(full.s), atol=1e-14)
+    c = coarse.coefficients(a, ref)
+    assert np.all(c[0, 2::2] == 0)  # even harmonics (1 = mean a_ref is the 0th): none
+    assert c[0, 0, 0] == pytest.approx(np.pi)
+
+
+@pytest.mark.parametrize(("alpha", "beta", "eps", "omega"), CASES)
+def test_symmetric_and_full_period_solves_agree(alpha, beta, eps, omega):
+    """The half-wave symmetric solve (odd harmonics on half the period, the default for the
+    paper's field) against the whole-period solve: both are converged to ~1e-13 (tail 1e-12),
+    so 1e-11 relative; Y = 0 exactly on the symmetric grid (mirror symmetry)."""
+    model = ChainModel.dimensionless(alpha=alpha, beta=beta, eps=eps, omega=omega)
+    sym, full = periodic_orbit(model), periodic_orbit(model, symmetry=False)
+    assert sym.symmetric and not full.symmetric
+    assert sym.X == pytest.approx(full.X, rel=1e-11)
+    assert sym.Y == 0.0 and abs(full.Y) <= 1e-12 * abs(full.X)
+    # the orbits themselves, at some times
+    t = np.linspace(0, 2 * np.pi / omega, 7)
+    np.testing.assert_allclose(sym.shape_at(t), full.shape_at(t), atol=1e-11)
+
+
+def test_closed_form_linear_guess_matches_fft_guess():
+    """The paper-field shortcut of the linear-response guess against the generic one (FFT of
+    f(t, a_ref) over the period, through the generic core): the same first harmonic, to
+    rounding."""
+    from magswim.model.shape_dynamics import straight_state_jacobian
+    from magswim.solvers.periodic._newton import linear_guess
+    from magswim.solvers.periodic._spectral import Grid
+
+    model = ChainModel.dimensionless(
+        alpha=np.array([5.0, -2.7, 3.0]), beta=np.array([0.0, 0.45, -0.1]), eps=0.4, omega=1.3
+    )
+    fast, generic = shape_dynamics(model), shape_dynamics(model, fast=False)
+    jac = straight_state_jacobian(fast)
+    for grid in (Grid(16, True), Grid(12, False)):
+        np.testing.assert_allclose(
+            linear_guess(fast, grid, jac), linear_guess(generic, grid, jac), atol=1e-13
+        )
+
+
+def test_small_batches_start_at_sixteen_harmonics_and_agree_with_large_ones():
+    """A one-point solve starts at 16 harmonics (per-call overhead), a large batch at 8 with a
+    predicted jump: different levels, the same X (both have tails below 1e-12)."""
+    from magswim.solvers.periodic.orbit import SMALL_BATCH
+
+    omega = np.geomspace(0.3, 5.0, SMALL_BATCH + 4)
+    batch = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.2, eps=0.2, omega=omega))
+    assert batch.all_ok and np.min(batch.n_harmonics) < 16
+    for i in (0, omega.size - 1):
+        one = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.2, eps=0.2, omega=omega[i]))
+        assert one.n_harmonics >= 16
+        assert one.X == pytest.approx(batch.X[i], rel=1e-11)

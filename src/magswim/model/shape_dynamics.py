@@ -72,6 +72,14 @@ class TwoLinkShapeDynamics:
         scales the whole oscillating part (so continuation in ``eps`` works for any waveform)."""
         return _field_components(self.p, self.wave, s)
 
+    def _field(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`field_at`, with ``b_x`` a (P, 1) column for the paper's field (broadcast by
+        the arithmetic that uses it)."""
+        if self.wave is None:
+            p = self._cols()
+            return p["b_x"], (p["b_x"] * p["eps"]) * np.sin(s)
+        return self.field_at(s)
+
     def mean_field(self) -> tuple[np.ndarray, np.ndarray]:
         """Mean field components ``(b_x, b_y)`` per point (P,): the constant field of the
         straight-state test."""
@@ -84,27 +92,25 @@ class TwoLinkShapeDynamics:
         With ``derivative``, also ``dS/dphi`` (``dtt, dtp, dpp``): the resistance matrix depends
         on ``phi`` only, and ``S' = Raa' - (Rpa'^T W + W^T Rpa') + W^T Rpp' W`` (from
         ``d(Rpp^-1) = -Rpp^-1 Rpp' Rpp^-1``), each entry differentiated in closed form below."""
-        p = self._cols()
-        l1, l2, ct, cn = p["l1"], p["l2"], p["c_t"], p["c_n"]
-        th, ph = a[..., 0], a[..., 1]
-        c, sn = np.cos(ph), np.sin(ph)
+        k = self._consts()
+        wt, wn, h, hl1 = k["wt"], k["wn"], k["h"], k["hl1"]
+        cos_a, sin_a = np.cos(a), np.sin(a)
+        c, sn = cos_a[..., 1], sin_a[..., 1]
         # link-2 rows: axial a2 = (c, sn | l1 sn/2, 0), normal b2 = (-sn, c | q, l2/2)
-        q = 0.5 * (l1 * c + l2)
-        h = 0.5 * l2
-        wt, wn = ct * l2, cn * l2
-        a2t = 0.5 * l1 * sn
+        q = hl1 * c + h
+        a2t = hl1 * sn
         cc, ss, cs = c * c, sn * sn, c * sn
-        rxx = ct * l1 + wt * cc + wn * ss
-        rxy = (wt - wn) * cs
-        ryy = cn * l1 + wt * ss + wn * cc
-        rxt = wt * c * a2t - wn * sn * q
-        rxp = -wn * h * sn
-        ryt = wt * sn * a2t + wn * c * q
-        ryp = wn * h * c
-        rot = cn / 12.0
-        rtt = wt * a2t * a2t + wn * q * q + rot * (l1**3 + l2**3)
-        rtp = wn * q * h + rot * l2**3
-        rpp = wn * h * h + rot * l2**3
+        rxx = k["ctl1"] + wt * cc + wn * ss
+        rxy = k["dw"] * cs
+        ryy = k["cnl1"] + wt * ss + wn * cc
+        wt_a2t, wn_q = wt * a2t, wn * q
+        rxt = c * wt_a2t - sn * wn_q
+        rxp = -k["wnh"] * sn
+        ryt = sn * wt_a2t + c * wn_q
+        ryp = k["wnh"] * c
+        rtt = wt_a2t * a2t + wn_q * q + k["rtt0"]
+        rtp = k["wnh"] * q + k["rtp0"]
+        rpp = k["rpp"]
         inv_det = 1.0 / (rxx * ryy - rxy * rxy)
         # W = Rpp^-1 Rpa
         wxt = (ryy * rxt - rxy * ryt) * inv_det
@@ -114,21 +120,21 @@ class TwoLinkShapeDynamics:
         stt = rtt - (rxt * wxt + ryt * wyt)
         stp = rtp - (rxt * wxp + ryt * wyp)
         spp = rpp - (rxp * wxp + ryp * wyp)
-        out = (stt, stp, spp, wxt, wxp, wyt, wyp, np.cos(th), np.sin(th), c, sn)
+        out = (stt, stp, spp, wxt, wxp, wyt, wyp, cos_a[..., 0], sin_a[..., 0], c, sn)
         if not derivative:
             return out
         # d/dphi of every entry (c' = -sn, sn' = c)
-        dq = -0.5 * l1 * sn
-        da2t = 0.5 * l1 * c
-        dxx = 2.0 * (wn - wt) * cs
-        dxy = (wt - wn) * (cc - ss)
+        dq = -a2t
+        da2t = hl1 * c
+        dxx = -2.0 * k["dw"] * cs
+        dxy = k["dw"] * (cc - ss)
         dyy = -dxx
         dxt = wt * (c * da2t - sn * a2t) - wn * (c * q + sn * dq)
-        dxp = -wn * h * c
+        dxp = -ryp
         dyt = wt * (c * a2t + sn * da2t) + wn * (c * dq - sn * q)
-        dyp = -wn * h * sn
-        dtt = 2.0 * (wt * a2t * da2t + wn * q * dq)
-        dtp = wn * h * dq
+        dyp = rxp
+        dtt = 2.0 * (wt_a2t * da2t + wn_q * dq)
+        dtp = k["wnh"] * dq
         # W^T Rpp' W terms
         qtt = wxt * wxt * dxx + 2.0 * wxt * wyt * dxy + wyt * wyt * dyy
         qtp = wxt * wxp * dxx + (wxt * wyp + wyt * wxp) * dxy + wyt * wyp * dyy
@@ -137,6 +143,31 @@ class TwoLinkShapeDynamics:
         d_tp = dtp - (dxt * wxp + dyt * wyp + wxt * dxp + wyt * dyp) + qtp
         d_pp = -2.0 * (dxp * wxp + dyp * wyp) + qpp
         return out + (d_tt, d_tp, d_pp)
+
+    def _consts(self) -> dict[str, np.ndarray]:
+        """Parameter combinations of :meth:`_geometry`, (P, 1) columns (cached)."""
+        k = self.__dict__.get("_consts_cache")
+        if k is None:
+            p = self._cols()
+            l1, l2, ct, cn = p["l1"], p["l2"], p["c_t"], p["c_n"]
+            wt, wn, h = ct * l2, cn * l2, 0.5 * l2
+            rot = cn / 12.0
+            k = dict(
+                l1=l1,
+                wt=wt,
+                wn=wn,
+                h=h,
+                hl1=0.5 * l1,
+                ctl1=ct * l1,
+                cnl1=cn * l1,
+                dw=wt - wn,
+                wnh=wn * h,
+                rtt0=rot * (l1**3 + l2**3),
+                rtp0=rot * l2**3,
+                rpp=wn * h * h + rot * l2**3,
+            )
+            self._consts_cache = k
+        return k
 
     def _cols(self) -> dict[str, np.ndarray]:
         """The parameters as (P, 1) columns (cached: the solver evaluates many times)."""
@@ -170,8 +201,11 @@ class TwoLinkShapeDynamics:
         ``F(theta, phi, B)``, so ``df/dtheta = S^-1 dF/dtheta`` and ``df/dphi = S^-1 (dF/dphi -
         S' f)`` (the derivatives of :meth:`_geometry`); the tests check it against complex-step
         differentiation."""
-        bx, by = self.field_at(s)
-        return self._rates(a, bx, by, jacobian=True)
+        return self._rates(a, *self._field(s), jacobian=True)[:4]
+
+    def _evaluate_all(self, s: np.ndarray, a: np.ndarray) -> tuple:
+        """:meth:`evaluate_jacobian` and the geometry (for :meth:`gain_from_geometry`)."""
+        return self._rates(a, *self._field(s), jacobian=True)
 
     def _rates(self, a: np.ndarray, bx: np.ndarray, by: np.ndarray, *, jacobian: bool):  # noqa: ANN202
         p = self._cols()
@@ -193,7 +227,7 @@ class TwoLinkShapeDynamics:
         yd = sth * u + cth * v
         f = np.stack([thd, phd], axis=-1)
         if not jacobian:
-            return f, xd, yd
+            return f, xd, yd, g
         d_tt, d_tp, d_pp = g[11:]
         # dF/dtheta (d bbx/dtheta = bby, d bby/dtheta = -bbx) and dF/dphi
         tau2_t = -h2 * (c * bbx + sn * bby)
@@ -208,7 +242,7 @@ class TwoLinkShapeDynamics:
         jac[..., 1, 0] = (stt * fp_t - stp * ft_t) * inv_s
         jac[..., 0, 1] = (spp * gt - stp * gp) * inv_s
         jac[..., 1, 1] = (stt * gp - stp * gt) * inv_s
-        return f, xd, yd, jac
+        return f, xd, yd, jac, g
 
     def lab_velocity_gain(self, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``G_x, G_y`` (P, M, 2) with ``xdot = G_x(a) . adot``, ``ydot = G_y(a) . adot``.
@@ -219,7 +253,12 @@ class TwoLinkShapeDynamics:
         spectral derivative ``adot``, which has no cancellation between the O(eps) oscillation
         and the O(eps^2) drift (an exact differential ``G_x(a_ref) . adot`` is dropped).
         """
-        _, _, _, wxt, wxp, wyt, wyp, cth, sth, _, _ = self._geometry(a)
+        return self.gain_from_geometry(self._geometry(a))
+
+    @staticmethod
+    def gain_from_geometry(g: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`lab_velocity_gain` from the output of :meth:`_geometry`."""
+        _, _, _, wxt, wxp, wyt, wyp, cth, sth = g[:9]
         gx = np.stack([-(cth * wxt - sth * wyt), -(cth * wxp - sth * wyp)], axis=-1)
         gy = np.stack([-(sth * wxt + cth * wyt), -(sth * wxp + cth * wyp)], axis=-1)
         return gx, gy
@@ -426,19 +465,13 @@ def shape_dynamics(model: ChainModel, *, fast: bool = True):
 def straight_state_jacobian(dyn, a_ref: np.ndarray | None = None) -> np.ndarray:  # noqa: ANN001
     """Jacobian ``df/da`` (P, n, n) at the straight state ``a_ref`` (P, n; zeros by default) in
     the constant mean field (``B = (b_x, 0)`` for the paper's field). For the closed-form two-link
-    dynamics it is taken by complex-step differentiation, exact to rounding however stiff the
-    joint (``alpha = 1e12`` has entries ``1e12`` and a slow eigenvalue ``-1``, which forward
-    differences lose)."""
+    dynamics it is the closed-form derivative (:meth:`TwoLinkShapeDynamics.evaluate_jacobian`),
+    exact to rounding however stiff the joint (``alpha = 1e12`` has entries ``1e12`` and a slow
+    eigenvalue ``-1``, which forward differences lose)."""
     a0 = np.zeros((dyn.size, 1, dyn.n)) if a_ref is None else np.asarray(a_ref)[:, None, :]
     bx, by = (np.asarray(v, dtype=float)[:, None] for v in dyn.mean_field())
     if isinstance(dyn, TwoLinkShapeDynamics):
-        h = 1e-30
-        cols = []
-        for j in range(dyn.n):
-            z = a0.astype(complex)
-            z[..., j] += 1j * h
-            cols.append(dyn.evaluate_with_field(z, bx, by)[0].imag / h)
-        return np.stack(cols, axis=-1)[:, 0]
+        return dyn._rates(a0, bx, by, jacobian=True)[3][:, 0]
     f0 = dyn.evaluate_with_field(a0, bx, by)[0]
     jac = jacobian(lambda z: dyn.evaluate_with_field(z, bx, by)[0], a0, scheme="forward", f0=f0)
     return jac[:, 0]
@@ -447,12 +480,16 @@ def straight_state_jacobian(dyn, a_ref: np.ndarray | None = None) -> np.ndarray:
 def straight_state_eigenvalues(  # noqa: ANN201
     dyn,  # noqa: ANN001
     a_ref: np.ndarray | None = None,
+    *,
+    eigenvalues: bool = True,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """Eigenvalues (P, n) and Jacobian (P, n, n) of the linearisation about the straight,
     aligned state ``a_ref`` (``a = 0`` by default) in the constant mean field (``B = (b_x, 0)``
     for the paper's field): eq. (5) holds iff all have negative real part. ``None`` when there is
     no straight equilibrium to test: a field that is not the paper's or a Fourier series, or
-    whose mean is not along ``+x`` at every point (e.g. a rotating field, mean zero)."""
+    whose mean is not along ``+x`` at every point (e.g. a rotating field, mean zero). With
+    ``eigenvalues=False`` the eigenvalues are not computed (``None``: :func:`linearly_stable`
+    needs only the Jacobian for two shape coordinates)."""
     mean = dyn.mean_field()
     if mean is None:
         return None
@@ -460,6 +497,8 @@ def straight_state_eigenvalues(  # noqa: ANN201
     if not (np.all(bx > 0) and np.all(by == 0)):
         return None
     jac = straight_state_jacobian(dyn, a_ref)
+    if not eigenvalues:
+        return None, jac
     with np.errstate(all="ignore"):
         bad = ~np.all(np.isfinite(jac), axis=(1, 2))
         eigs = np.full(jac.shape[:2], np.nan + 0j)

@@ -12,14 +12,20 @@ in blocks of ``BLOCK`` points.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from magswim.errors import SolverStatus
-from magswim.model.shape_dynamics import shape_jacobian
-from magswim.solvers.periodic._spectral import Grid
+from magswim.model.shape_dynamics import TwoLinkShapeDynamics, shape_jacobian
+from magswim.solvers.periodic._spectral import Grid, grid_for
 
 #: Angles beyond this [rad] mean the Newton iteration left the physical orbit: ``DIVERGED``.
 DIVERGENCE_BOUND = 50.0
+
+#: Newton's quadratic regime: a step below this fraction of the orbit's amplitude leaves an error
+#: of about ``step^3/previous_step^2`` (``e_{k+1} ~ C e_k^2`` with ``C ~ step/previous^2``).
+QUADRATIC = 1e-9
 
 #: Parameter points per block of the batched linear algebra.
 BLOCK = 1024
@@ -39,10 +45,12 @@ def linear_guess(
     default): ``a_k = g_k/(i k omega - A)`` harmonic by harmonic, with ``A`` the Jacobian of the
     straight state and ``g(t) = f(t, a_ref)``. ``m`` is a :class:`Grid` or an odd number of
     nodes over the period."""
-    grid = m if isinstance(m, Grid) else Grid((m - 1) // 2, False)
+    grid = m if isinstance(m, Grid) else grid_for((m - 1) // 2, False)
     P, n = dyn.size, dyn.n
     ref = _ref(P, n, a_ref)
-    full = Grid(grid.k, False)  # the forcing's harmonics over the whole period
+    if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None:
+        return _linear_guess_paper_field(dyn, grid, a0_jac, ref)
+    full = grid_for(grid.k, False)  # the forcing's harmonics over the whole period
     mf = full.m
     s = np.broadcast_to(full.s, (P, mf))
     g = dyn.evaluate(s, np.broadcast_to(ref[:, None, :], (P, mf, n)).copy())[0]
@@ -61,6 +69,26 @@ def linear_guess(
     return ref[:, None, :] + np.fft.irfft(ah, n=mf, axis=1)
 
 
+def _linear_guess_paper_field(
+    dyn: TwoLinkShapeDynamics, grid: Grid, a0_jac: np.ndarray, ref: np.ndarray
+) -> np.ndarray:
+    """:func:`linear_guess` in the paper's field, in closed form: the rates are linear in the
+    field and vanish at the straight state in ``(b_x, 0)``, so ``f(t, a_ref) = b_x eps sin(s) g``
+    with ``g = f(a_ref)`` in the unit field ``(0, 1)``, and the periodic response of ``da/dt = A a
+    + b_x eps sin(s) g`` is ``b_x eps Im(c e^{is})``, ``(i omega - A) c = g``."""
+    P, n = ref.shape
+    g = dyn._rates(ref[:, None, :], np.zeros((P, 1)), np.ones((P, 1)), jacobian=False)[0][:, 0]
+    lhs = 1j * dyn.omega[:, None, None] * np.eye(n) - a0_jac
+    try:
+        c = np.linalg.solve(lhs, g[..., None].astype(complex))[..., 0]
+    except np.linalg.LinAlgError:
+        return np.broadcast_to(ref[:, None, :], (P, grid.m, n)).copy()
+    c[~np.isfinite(c)] = 0.0
+    amp = (dyn.p["b_x"] * dyn.p["eps"])[:, None, None]
+    sn, cs = np.sin(grid.s)[None, :, None], np.cos(grid.s)[None, :, None]
+    return ref[:, None, :] + amp * (c.real[:, None, :] * sn + c.imag[:, None, :] * cs)
+
+
 class _Operator:
     """The pieces of the Newton matrix that do not depend on the point: ``I (x) D``, and where
     the node Jacobians go in it (the diagonal of block ``(c, e)`` starts at flat position
@@ -73,6 +101,12 @@ class _Operator:
         self.dn = np.kron(np.eye(n), self.d)  # component-major: index c*m + j
         N = n * m
         self.starts = [(c, e, c * m * N + e * m) for c in range(n) for e in range(n)]
+
+
+@lru_cache(maxsize=64)
+def operator_for(k: int, symmetric: bool, n: int) -> _Operator:
+    """The cached :class:`_Operator` of :func:`grid_for(k, symmetric) <grid_for>`."""
+    return _Operator(grid_for(k, symmetric), n)
 
 
 def newton_matrix(op: _Operator, omega: np.ndarray, jac: np.ndarray) -> np.ndarray:
@@ -101,7 +135,7 @@ def newton(
     ``grid`` defaults to the full-period grid of ``a.shape[1]`` (odd) nodes; ``a_ref`` (P, n) is
     the straight state the symmetric orbit is antisymmetric about (zeros by default)."""
     P, m, n = a.shape
-    grid = Grid((m - 1) // 2, False) if grid is None else grid
+    grid = grid_for((m - 1) // 2, False) if grid is None else grid
     ref = _ref(P, n, a_ref)
     if P > BLOCK:  # blocks keep the Newton matrices in cache (and memory bounded)
         parts = [
@@ -122,25 +156,30 @@ def newton(
             np.concatenate([q[3] for q in parts]),
             sum(q[4] for q in parts),
         )
-    op = _Operator(grid, n)
+    op = operator_for(grid.k, grid.symmetric, n)
     a = a.copy()
     status = np.full(P, SolverStatus.NOT_CONVERGED, dtype=object)
+    if P == 0:
+        return a, status, np.zeros(0, dtype=int), np.zeros(0), 0
     iters = np.zeros(P, dtype=int)
     resid = np.full(P, np.inf)
     active = np.arange(P)
     nfev = 0
     sub, aa, rr = dyn, a, ref
     s = np.broadcast_to(grid.s, (P, m))
+    prev = np.full(P, np.inf)  # the previous step (none yet)
     for it in range(1, max_iter + 1):
         f, _, _, jac = shape_jacobian(sub, s, aa)
         nfev += active.size * m * (n + 1)
         om = sub.omega
         r = om[:, None, None] * (op.d @ (aa - rr[:, None, :])) - f
-        resid[active] = np.max(np.abs(r), axis=(1, 2))
+        rs = np.abs(r).max(axis=(1, 2))
+        resid[active] = rs
         big = newton_matrix(op, om, jac)
         rhs = r.transpose(0, 2, 1).reshape(-1, n * m, 1)
-        bad = ~(np.isfinite(jac).all(axis=(1, 2, 3)) & np.isfinite(rhs).all(axis=(1, 2)))
-        if np.any(bad):
+        # NaN or inf anywhere makes the sums non-finite
+        bad = ~(np.isfinite(rs) & np.isfinite(jac.reshape(jac.shape[0], -1).sum(axis=1)))
+        if bad.any():
             big[bad] = np.eye(n * m)
             rhs[bad] = 0.0
         try:
@@ -161,7 +200,13 @@ def newton(
         size = np.max(np.abs(aa), axis=(1, 2))
         nonfinite = bad | ~np.isfinite(size)
         diverged = ~nonfinite & (size > DIVERGENCE_BOUND)
-        converged = ~nonfinite & ~diverged & (step <= tol * np.maximum(size, 1e-3)) & (scale == 1)
+        # converged: the step is below tol, or in the quadratic regime (step <= QUADRATIC times
+        # the amplitude) the error left after it, ~ step^3/previous^2, is (one step saved)
+        amp = np.maximum(size, 1e-3)
+        st1 = np.minimum(step, 1.0)
+        left = st1 * (st1 / np.maximum(prev, 1e-300)) ** 2
+        small = (step <= tol * amp) | ((step <= QUADRATIC * amp) & (left <= tol * amp))
+        converged = ~nonfinite & ~diverged & small & (scale == 1)
         done = nonfinite | diverged | converged
         if np.any(done):
             status[active[nonfinite]] = SolverStatus.NON_FINITE
@@ -172,6 +217,8 @@ def newton(
                 break
             active = active[keep]
             sub, aa, rr, s = dyn.subset(active), aa[keep], rr[keep], s[keep]
+            step, scale = step[keep], scale[keep]
+        prev = np.where(scale == 1, step, np.inf)
     return a, status, iters, resid, nfev
 
 
@@ -184,7 +231,7 @@ def continuation(
     a_ref: np.ndarray | None = None,
 ):  # noqa: ANN201
     """Newton by continuation in ``eps`` (``eps/4, eps/2, 3 eps/4, eps``) for failed points."""
-    grid = m if isinstance(m, Grid) else Grid((m - 1) // 2, False)
+    grid = m if isinstance(m, Grid) else grid_for((m - 1) // 2, False)
     ref = _ref(dyn.size, dyn.n, a_ref)[:, None, :]
     eps_full = dyn.p["eps"] if hasattr(dyn, "p") else dyn.params["eps"]
     a = None

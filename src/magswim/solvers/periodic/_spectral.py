@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from magswim.errors import ParameterError
@@ -120,8 +122,19 @@ class Grid:
 
     def tail(self, a: np.ndarray, a_ref: np.ndarray) -> np.ndarray:
         """:func:`spectral_tail` of the orbit (the same definition on both grids)."""
-        c = np.abs(self.coefficients(a, a_ref))[:, 1:]
+        return self.tail_of(self.coefficients(a, a_ref))
+
+    @staticmethod
+    def tail_of(coef: np.ndarray) -> np.ndarray:
+        """:meth:`tail` from the coefficients (P, K + 1, n) of :meth:`coefficients`."""
+        c = np.abs(coef)[:, 1:]
         top = np.max(c, axis=(1, 2))
         tail = np.max(c[:, -2:], axis=(1, 2))
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(top > 0, tail / np.where(top > 0, top, 1.0), 0.0)
+
+
+@lru_cache(maxsize=64)
+def grid_for(k: int, symmetric: bool) -> Grid:
+    """The (cached, shared: do not modify) :class:`Grid` of ``k`` harmonics."""
+    return Grid(k, symmetric)

@@ -60,9 +60,9 @@ from magswim.model.shape_dynamics import (
     straight_state_eigenvalues,
 )
 from magswim.solvers.periodic._floquet import hill_multipliers, magnus_multipliers
-from magswim.solvers.periodic._newton import _Operator, linear_guess, newton, newton_matrix
 from magswim.solvers.periodic._newton import continuation as eps_continuation
-from magswim.solvers.periodic._spectral import Grid
+from magswim.solvers.periodic._newton import linear_guess, newton, newton_matrix, operator_for
+from magswim.solvers.periodic._spectral import Grid, grid_for
 from magswim.solvers.periodic.result import PeriodicOrbit
 
 #: Numbers of harmonics ``K`` tried by the adaptive solver (``M = 2K + 1`` nodes, or ``M = K``
@@ -82,6 +82,14 @@ X_ATOL = 1e-14
 #: a second solve on another set of nodes (the rounding noise of the orbit differs between the
 #: two; elsewhere it is far below ``X_RTOL``).
 CHECK_RATIO = 1e-3
+
+#: A batch of at most ``SMALL_BATCH`` points starts the adaptive solve at ``SMALL_START``
+#: harmonics: for so few points an iteration costs its Python and NumPy call overhead, whatever
+#: its size, and the analytic orbits of the paper's range mostly need 12-24 harmonics, so
+#: starting at 16 saves the iterations of a coarser level (measured in
+#: ``benchmarks/bench_one_point.py``).
+SMALL_BATCH = 4
+SMALL_START = 16
 
 #: Safety factor of the predicted number of harmonics: a point that is not resolved at the first
 #: level jumps to the first level whose tail, extrapolated geometrically from the coarse
@@ -103,6 +111,7 @@ class _Work:
     iterations: np.ndarray = field(init=False)
     residual: np.ndarray = field(init=False)
     nodes: dict[int, np.ndarray] = field(default_factory=dict)
+    coefs: dict[int, np.ndarray] = field(default_factory=dict)
     nfev: int = 0
     a_ref: np.ndarray = field(init=False)
     X_error: np.ndarray = field(init=False)
@@ -124,6 +133,14 @@ def _levels(n_harmonics: int | None, max_harmonics: int) -> tuple[int, ...]:
     return tuple(k for k in HARMONIC_LEVELS if k <= max_harmonics)
 
 
+def _subset(dyn, idx: np.ndarray):  # noqa: ANN001, ANN202
+    """``dyn.subset(idx)``, or ``dyn`` itself when ``idx`` is all its points in order (keeps its
+    cached parameter combinations)."""
+    if idx.size == dyn.size and (idx.size == 1 or np.all(np.diff(idx) == 1)) and idx[0] == 0:
+        return dyn
+    return dyn.subset(idx)
+
+
 def _half_wave_symmetric(dyn) -> bool:  # noqa: ANN001
     """Whether the orbits have the half-wave symmetry ``a(s + pi) - a_ref = -(a(s) - a_ref)``.
 
@@ -140,7 +157,7 @@ def _half_wave_symmetric(dyn) -> bool:  # noqa: ANN001
 def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
     """Linearise about the straight state: the unstable points (eq. 5 violated) and the
     Jacobian ``A`` per point, which the linear-response guess uses."""
-    lin = straight_state_eigenvalues(dyn)
+    lin = straight_state_eigenvalues(dyn, eigenvalues=work.n != 2)
     if lin is not None:
         eigs, a0_jac = lin
         stable = linearly_stable(eigs, a0_jac)
@@ -149,7 +166,9 @@ def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa:
             # against b_x (e.g. h2 < 0); the orbit is then solved about it
             flip = np.zeros((work.P, work.n))
             flip[:, 0] = np.pi
-            eigs_pi, jac_pi = straight_state_eigenvalues(dyn, flip)  # type: ignore[misc]
+            eigs_pi, jac_pi = straight_state_eigenvalues(  # type: ignore[misc]
+                dyn, flip, eigenvalues=work.n != 2
+            )
             use = ~stable & linearly_stable(eigs_pi, jac_pi)
             work.a_ref[use] = flip[use]
             a0_jac = np.where(use[:, None, None], jac_pi, a0_jac)
@@ -222,9 +241,11 @@ def _solve_levels(
         chunks = pending.pop(li, [])
         if not chunks:
             continue
-        grid = Grid(k, sym)
-        todo = np.concatenate([c[0] for c in chunks])
-        sub = dyn.subset(todo)
+        grid = grid_for(k, sym)
+        todo = chunks[0][0] if len(chunks) == 1 else np.concatenate([c[0] for c in chunks])
+        if todo.size == 0:
+            continue
+        sub = _subset(dyn, todo)
         ref = work.a_ref[todo]
         parts = []
         for idx, coef in chunks:
@@ -234,8 +255,8 @@ def _solve_levels(
                 gc = _guess_coefficients(guess, idx, work.P, work.n)
                 parts.append(grid.nodes_from(gc, work.a_ref[idx]))
             else:
-                parts.append(linear_guess(dyn.subset(idx), grid, a0_jac[idx], work.a_ref[idx]))
-        a0 = np.concatenate(parts)
+                parts.append(linear_guess(_subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx]))
+        a0 = parts[0] if len(parts) == 1 else np.concatenate(parts)
         a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol, grid=grid, a_ref=ref)
         work.nfev += nf
         if continuation and li == 0 and batched:
@@ -249,12 +270,13 @@ def _solve_levels(
         ok = st == SolverStatus.SUCCESS
         coef = grid.coefficients(a, ref)
         tl = np.full(todo.size, np.inf)
-        tl[ok] = grid.tail(a[ok], ref[ok])
+        tl[ok] = grid.tail_of(coef[ok])
         last = li == len(levels) - 1
         accept = ok & ((tl <= tail_tol) | last)
         idx = todo[accept]
         for j, i in zip(np.flatnonzero(accept), idx, strict=True):
             work.nodes[int(i)] = a[j]
+            work.coefs[int(i)] = coef[j]
         work.n_harmonics[idx] = grid.k
         work.tail[idx] = tl[accept]
         work.iterations[todo] = it
@@ -296,15 +318,19 @@ def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray
     changes sign).
     """
     s = np.broadcast_to(grid.s, (a.shape[0], grid.m))
-    f, xd, yd, jac = shape_jacobian(sub, s, a)
-    rounding = period * np.mean(np.abs(xd), axis=1)
     if isinstance(sub, TwoLinkShapeDynamics):
+        f, xd, yd, jac, geometry = sub._evaluate_all(s, a)
         adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
-        gx, gy = sub.lab_velocity_gain(a)
-        gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
-        xd = np.sum((gx - gx0) * adot, axis=-1)
-        yd = np.sum((gy - gy0) * adot, axis=-1)
+        gx, gy = sub.gain_from_geometry(geometry)
+        if not grid.symmetric:  # G(a_ref) = 0 by the mirror symmetry of the straight state
+            gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
+            gx, gy = gx - gx0, gy - gy0
+        xd = np.sum(gx * adot, axis=-1)
+        yd = np.sum(gy * adot, axis=-1)
         rounding = period * np.mean(np.sum(np.abs(gx) * np.abs(adot), axis=-1), axis=1)
+    else:
+        f, xd, yd, jac = shape_jacobian(sub, s, a)
+        rounding = period * np.mean(np.abs(xd), axis=1)
     X = period * np.mean(xd, axis=1)
     Y = np.zeros_like(X) if grid.symmetric else period * np.mean(yd, axis=1)
     scale = period * np.mean(np.abs(xd), axis=1)
@@ -361,10 +387,10 @@ def _drift_and_stability(  # noqa: ANN202
         by_level.setdefault(int(work.n_harmonics[i]), []).append(i)
     for k, pts in by_level.items():
         pts_a = np.array(sorted(pts))
-        grid = Grid(k, work.symmetric)
+        grid = grid_for(k, work.symmetric)
         a = np.stack([work.nodes[int(i)] for i in pts_a])
         ref = work.a_ref[pts_a]
-        sub = dyn.subset(pts_a)
+        sub = _subset(dyn, pts_a)
         Xp, Yp, scale, rounding, jac = _drift(sub, grid, a, ref, period[pts_a])
         X[pts_a], Y[pts_a] = Xp, Yp
         work.nfev += pts_a.size * grid.m * (n + 1)
@@ -372,7 +398,7 @@ def _drift_and_stability(  # noqa: ANN202
         check_pts = np.flatnonzero(np.abs(Xp) < CHECK_RATIO * scale)
         if check_pts.size:
             sub2 = sub.subset(check_pts)
-            grid2 = Grid(k + 4, work.symmetric)
+            grid2 = grid_for(k + 4, work.symmetric)
             ref2 = ref[check_pts]
             a2, st2, _, _, nf2 = newton(
                 sub2,
@@ -388,15 +414,18 @@ def _drift_and_stability(  # noqa: ANN202
             err[check_pts] = np.maximum(err[check_pts], d)
         work.X_error[pts_a] = err
         inaccurate = ~(err <= np.maximum(X_RTOL * np.abs(Xp), X_ATOL * lscale[pts_a]))
-        coeffs[pts_a, : grid.k + 1] = grid.coefficients(a, ref)
+        coeffs[pts_a, : grid.k + 1] = np.stack([work.coefs[int(i)] for i in pts_a])
         if floquet == "hill":
-            gh = Grid(hill_harmonics(grid.k), work.symmetric)
+            gh = grid_for(hill_harmonics(grid.k), work.symmetric)
             jh = jac
-            if gh.k < grid.k:
+            if gh.symmetric and gh.k < grid.k and grid.m % gh.m == 0:
+                # the coarse nodes are every (m/m_h)-th node: J there is known exactly
+                jh = jac[:, :: grid.m // gh.m]
+            elif gh.k < grid.k:
                 ah = grid.resample(a, ref, gh)
                 jh = shape_jacobian(sub, np.broadcast_to(gh.s, (pts_a.size, gh.m)), ah)[3]
                 work.nfev += pts_a.size * gh.m * (n + 1)
-            big = newton_matrix(_Operator(gh, n), sub.omega, jh)
+            big = newton_matrix(operator_for(gh.k, gh.symmetric, n), sub.omega, jh)
             mu = hill_multipliers(big, sub.omega, gh)
         else:
             full = 2 * grid.k + 1
@@ -493,8 +522,10 @@ def periodic_orbit(
         raise ParameterError("floquet", floquet, f"one of {FLOQUET_METHODS}")
     levels = _levels(n_harmonics, max_harmonics)
     dyn = shape_dynamics(model, fast=fast)
+    if n_harmonics is None and dyn.size <= SMALL_BATCH:
+        levels = tuple(k for k in levels if k >= SMALL_START) or levels[-1:]
     sym = bool(symmetry) and _half_wave_symmetric(dyn)
-    work = _Work(dyn.size, dyn.n, max(Grid(k, sym).k for k in levels), sym)
+    work = _Work(dyn.size, dyn.n, max(grid_for(k, sym).k for k in levels), sym)
     with np.errstate(all="ignore"):  # overflow in a runaway shows as a status, not a warning
         unstable, a0_jac = _straight_state(dyn, work)
         _solve_levels(
