@@ -21,20 +21,36 @@ Harmonic balance is implicit in time, so its cost does not grow with stiffness (
 it needs no ODE integrator, and the whole batch advances in lock step with array operations --
 the reasons it was chosen over shooting (see ``docs/performance.md`` for the measurements).
 The drift ``X = T mean_j xdot(s_j, a_j)`` is the trapezoid rule on a periodic analytic
-integrand: spectrally exact.
+integrand: spectrally exact. For the two-link swimmer the Jacobian ``df/da`` is the closed-form
+derivative (:meth:`~magswim.model.shape_dynamics.TwoLinkShapeDynamics.evaluate_jacobian`);
+Newton stops when its step is below ``newton_tol`` or, in the quadratic regime, when the error
+left after the step (``~ step^3/previous^2``) is.
+
+Half-wave symmetry: in the paper's field ``B = b_x (1, eps sin omega t)`` the shift by half a
+period is the mirror image ``y -> -y`` of the field, so the orbit about the straight state is
+antisymmetric, ``a(t + T/2) - a_ref = -(a(t) - a_ref)``: only odd harmonics. It is then solved
+on ``M = K`` nodes of the half period (:class:`~magswim.solvers.periodic._spectral.Grid`): half
+the unknowns, an eighth of the LU cost, and ``Y = 0`` exactly. Waveform fields and N-link chains
+use the whole period (``symmetry=False`` forces it).
 
 Adaptivity: after Newton converges at ``K`` harmonics, the spectrum of the orbit is inspected;
 when the two highest harmonics are not below ``tail_tol`` times the largest one, the point is
-re-solved with more harmonics (``HARMONIC_LEVELS``), warm-started from the interpolated orbit.
-The ``K`` finally used is reported per point (``n_harmonics``).
+re-solved with more harmonics (``HARMONIC_LEVELS``), warm-started from the interpolated orbit: from
+the first level, at the level where the tail extrapolated geometrically from the coarse spectrum
+falls below ``tail_tol`` (``_predict_level``), then one level at a time. The ``K`` finally used
+is reported per point (``n_harmonics``). A batch of at most ``SMALL_BATCH`` points starts at
+``SMALL_START`` harmonics (its cost is call overhead, not size).
 
 Stability: before solving, the straight aligned state (``a = 0`` in the constant field) is
-linearised numerically; an eigenvalue with ``Re >= 0`` means the parameters violate the
-stability conditions of eq. (5) and the point gets ``SolverStatus.UNSTABLE_PARAMETERS`` (no
-orbit is computed). After solving, the Floquet multipliers of the orbit (eigenvalues of the
-monodromy matrix of the variational equation, integrated with a 4th-order Magnus scheme, which is
-exact for frozen coefficients and so stable for stiff problems) decide whether the orbit itself
-is stable (``UNSTABLE_ORBIT`` when ``max |mu| >= 1``).
+linearised; an eigenvalue with ``Re >= 0`` means the parameters violate the stability conditions
+of eq. (5) and the point gets ``SolverStatus.UNSTABLE_PARAMETERS`` (no orbit is computed). After
+solving, the Floquet multipliers of the orbit decide whether the orbit itself is stable
+(``UNSTABLE_ORBIT`` when ``max |mu| >= 1``). By default they come from Hill's method: the
+exponents are eigenvalues of (minus) the harmonic-balance Newton matrix, taken in the strip of
+the physical ones, ``mu = exp(lambda T)`` (on ``hill_harmonics(K)`` harmonics); ``floquet=
+"magnus"`` integrates the monodromy matrix of the variational equation with a 4th-order Magnus
+scheme instead (exact for frozen coefficients and so stable for stiff problems). The tests check
+the two against each other and against Liouville's formula.
 
 Layout: the shape dynamics (closed-form two-link or generic N-link) is
 :mod:`magswim.model.shape_dynamics`; here are the spectral tools (``_spectral``), the batched Newton
@@ -44,6 +60,7 @@ iteration and its continuation (``_newton``), the Floquet multipliers (``_floque
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -91,6 +108,11 @@ CHECK_RATIO = 1e-3
 SMALL_BATCH = 4
 SMALL_START = 16
 
+#: Batches of at least this many points run their LAPACK calls with one BLAS thread: the
+#: matrices are small (``Mn <= 100``), so OpenBLAS's threads only add synchronisation, which
+#: costs ~30 % of the Fig. 3 grid's CPU time on a loaded 2-core machine (measured).
+BLAS_SINGLE_THREAD_FROM = 64
+
 #: Safety factor of the predicted number of harmonics: a point that is not resolved at the first
 #: level jumps to the first level whose tail, extrapolated geometrically from the coarse
 #: spectrum, is below ``PREDICT_SAFETY * tail_tol`` (then checked there as usual).
@@ -131,6 +153,24 @@ def _levels(n_harmonics: int | None, max_harmonics: int) -> tuple[int, ...]:
         return (check.integer("n_harmonics", n_harmonics, minimum=1),)
     max_harmonics = check.integer("max_harmonics", max_harmonics, minimum=HARMONIC_LEVELS[0])
     return tuple(k for k in HARMONIC_LEVELS if k <= max_harmonics)
+
+
+_blas_controller = None
+
+
+def _single_blas_thread(points: int) -> contextlib.AbstractContextManager:
+    """A context limiting BLAS to one thread for a batch of ``points`` points (see
+    :data:`BLAS_SINGLE_THREAD_FROM`); a no-op for small batches or without ``threadpoolctl``."""
+    global _blas_controller
+    if points < BLAS_SINGLE_THREAD_FROM:
+        return contextlib.nullcontext()
+    if _blas_controller is None:
+        try:
+            from threadpoolctl import ThreadpoolController
+        except ImportError:  # pragma: no cover - a declared dependency
+            return contextlib.nullcontext()
+        _blas_controller = ThreadpoolController()
+    return _blas_controller.limit(limits=1, user_api="blas")
 
 
 def _subset(dyn, idx: np.ndarray):  # noqa: ANN001, ANN202
@@ -526,7 +566,8 @@ def periodic_orbit(
         levels = tuple(k for k in levels if k >= SMALL_START) or levels[-1:]
     sym = bool(symmetry) and _half_wave_symmetric(dyn)
     work = _Work(dyn.size, dyn.n, max(grid_for(k, sym).k for k in levels), sym)
-    with np.errstate(all="ignore"):  # overflow in a runaway shows as a status, not a warning
+    # overflow in a runaway shows as a status, not a warning
+    with np.errstate(all="ignore"), _single_blas_thread(dyn.size):
         unstable, a0_jac = _straight_state(dyn, work)
         _solve_levels(
             dyn,
