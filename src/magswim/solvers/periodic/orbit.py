@@ -224,14 +224,6 @@ def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa:
     return unstable, a0_jac
 
 
-def _guess_coefficients(guess: PeriodicOrbit, todo: np.ndarray, P: int, n: int) -> np.ndarray:
-    """Fourier coefficients of a warm-start orbit at the points ``todo``."""
-    gc = np.asarray(guess.coefficients).reshape((-1,) + guess.coefficients.shape[-2:])
-    if gc.shape[0] != P or gc.shape[-1] != n:
-        raise ParameterError("guess", gc.shape, f"an orbit of the same batch ({P} points)")
-    return gc[todo]
-
-
 def _predict_level(c: np.ndarray, li: int, levels: tuple[int, ...], tail_tol: float) -> np.ndarray:
     """Index of the level to go to (P,) for orbits not resolved at level ``li``, from their
     coefficients ``c`` (P, K + 1, n): the tail extrapolated with the geometric decay rate
@@ -262,7 +254,7 @@ def _solve_levels(
     a0_jac: np.ndarray,
     levels: tuple[int, ...],
     *,
-    guess: PeriodicOrbit | None,
+    guess: np.ndarray | None,
     adaptive: bool,
     tail_tol: float,
     newton_tol: float,
@@ -291,9 +283,8 @@ def _solve_levels(
         for idx, coef in chunks:
             if coef is not None:
                 parts.append(grid.nodes_from(coef, work.a_ref[idx]))
-            elif li == 0 and guess is not None:
-                gc = _guess_coefficients(guess, idx, work.P, work.n)
-                parts.append(grid.nodes_from(gc, work.a_ref[idx]))
+            elif li == 0 and guess is not None:  # warm-start coefficients (P, K' + 1, n)
+                parts.append(grid.nodes_from(guess[idx], work.a_ref[idx]))
             else:
                 parts.append(linear_guess(_subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx]))
         a0 = parts[0] if len(parts) == 1 else np.concatenate(parts)
@@ -565,9 +556,73 @@ def periodic_orbit(
     if n_harmonics is None and dyn.size <= SMALL_BATCH:
         levels = tuple(k for k in levels if k >= SMALL_START) or levels[-1:]
     sym = bool(symmetry) and _half_wave_symmetric(dyn)
-    work = _Work(dyn.size, dyn.n, max(grid_for(k, sym).k for k in levels), sym)
-    # overflow in a runaway shows as a status, not a warning
-    with np.errstate(all="ignore"), _single_blas_thread(dyn.size):
+    k_max = max(grid_for(k, sym).k for k in levels)
+    gc = None
+    if guess is not None:
+        gc = np.asarray(guess.coefficients).reshape((-1,) + guess.coefficients.shape[-2:])
+        if gc.shape[0] != dyn.size or gc.shape[-1] != dyn.n:
+            batch = f"an orbit of the same batch ({dyn.size} points)"
+            raise ParameterError("guess", gc.shape, batch)
+    options = dict(
+        levels=levels,
+        k_max=k_max,
+        sym=sym,
+        adaptive=n_harmonics is None,
+        tail_tol=tail_tol,
+        newton_tol=newton_tol,
+        max_iter=max_iter,
+        continuation=continuation,
+        floquet=floquet,
+        floquet_steps=floquet_steps,
+    )
+    with _single_blas_thread(dyn.size):
+        flat = _solve_flat(dyn, gc, **options)
+    batch_shape = model.batch_shape
+
+    def shaped(arr: np.ndarray) -> np.ndarray:
+        out = arr.reshape(batch_shape)
+        return out[()] if out.ndim == 0 else out
+
+    X, period, coeffs = flat["X"], flat["period"], flat["coefficients"]
+    return PeriodicOrbit(
+        X=shaped(X),
+        Y=shaped(flat["Y"]),
+        V=shaped(X / period),
+        period=shaped(period),
+        coefficients=coeffs.reshape(batch_shape + coeffs.shape[1:]),
+        n_harmonics=shaped(flat["n_harmonics"]),
+        spectral_tail=shaped(flat["tail"]),
+        floquet_multipliers=flat["mult"].reshape(batch_shape + (dyn.n,)),
+        status=shaped(flat["status"]),
+        iterations=shaped(flat["iterations"]),
+        residual=shaped(flat["residual"]),
+        nfev=int(flat["nfev"]),
+        X_error=shaped(flat["X_error"]),
+        floquet=floquet,
+        symmetric=sym,
+    )
+
+
+def _solve_flat(  # noqa: PLR0913
+    dyn,  # noqa: ANN001
+    gc: np.ndarray | None,
+    *,
+    levels: tuple[int, ...],
+    k_max: int,
+    sym: bool,
+    adaptive: bool,
+    tail_tol: float,
+    newton_tol: float,
+    max_iter: int,
+    continuation: bool,
+    floquet: str,
+    floquet_steps: int | None,
+) -> dict[str, np.ndarray]:
+    """The solve of :func:`periodic_orbit` on the flat points of ``dyn`` (warm-start
+    coefficients ``gc`` or ``None``): per-point result arrays by name."""
+    work = _Work(dyn.size, dyn.n, k_max, sym)
+    # overflow in a runaway shows as a status, not a warning (errstate is per thread)
+    with np.errstate(all="ignore"):
         unstable, a0_jac = _straight_state(dyn, work)
         _solve_levels(
             dyn,
@@ -575,8 +630,8 @@ def periodic_orbit(
             np.flatnonzero(~unstable),
             a0_jac,
             levels,
-            guess=guess,
-            adaptive=n_harmonics is None,
+            guess=gc,
+            adaptive=adaptive,
             tail_tol=tail_tol,
             newton_tol=newton_tol,
             max_iter=max_iter,
@@ -585,28 +640,19 @@ def periodic_orbit(
         X, Y, period, coeffs, mult = _drift_and_stability(
             dyn, work, floquet, floquet_steps, newton_tol, max_iter
         )
-    batch_shape = model.batch_shape
-
-    def shaped(arr: np.ndarray) -> np.ndarray:
-        out = arr.reshape(batch_shape)
-        return out[()] if out.ndim == 0 else out
-
-    return PeriodicOrbit(
-        X=shaped(X),
-        Y=shaped(Y),
-        V=shaped(X / period),
-        period=shaped(period),
-        coefficients=coeffs.reshape(batch_shape + coeffs.shape[1:]),
-        n_harmonics=shaped(work.n_harmonics),
-        spectral_tail=shaped(work.tail),
-        floquet_multipliers=mult.reshape(batch_shape + (work.n,)),
-        status=shaped(work.status),
-        iterations=shaped(work.iterations),
-        residual=shaped(work.residual),
-        nfev=int(work.nfev),
-        X_error=shaped(work.X_error),
-        floquet=floquet,
-        symmetric=sym,
+    return dict(
+        X=X,
+        Y=Y,
+        period=period,
+        coefficients=coeffs,
+        mult=mult,
+        n_harmonics=work.n_harmonics,
+        tail=work.tail,
+        status=work.status,
+        iterations=work.iterations,
+        residual=work.residual,
+        X_error=work.X_error,
+        nfev=np.int64(work.nfev),
     )
 
 
