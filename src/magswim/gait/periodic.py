@@ -21,7 +21,9 @@ def periodic_gait(
 
     Solves for the ``T``-periodic orbit of the shape dynamics directly
     (:func:`magswim.solvers.periodic.periodic_orbit`: Fourier collocation and Newton, adaptive in
-    the number of harmonics) and integrates ``xdot`` over it, spectrally exactly.
+    the number of harmonics, on the half period where the paper's field makes the orbit half-wave
+    symmetric) and integrates ``xdot`` over it, spectrally exactly; the Floquet multipliers come
+    from Hill's method (``floquet="magnus"`` integrates the monodromy matrix instead).
 
     Parameters
     ----------
