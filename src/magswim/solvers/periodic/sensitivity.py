@@ -1,0 +1,316 @@
+"""Adjoint sensitivities of the periodic orbit: ``dX/dp`` and ``dV/dp`` at one extra solve.
+
+The harmonic-balance solver (:func:`~magswim.solvers.periodic.periodic_orbit`) finds the node
+values ``a`` (``M = 2K + 1`` phases ``s_j = 2 pi j/M``, ``n`` shape coordinates) that solve
+
+    R(a, p) = omega (D (x) I) a - f(s, a; p) = 0,
+
+and returns the displacement per cycle ``X(a, p)``. At a converged orbit the implicit-function
+theorem gives ``da/dp = -(dR/da)^-1 dR/dp``, so
+
+    dX/dp = dX/dp|_a - lambda^T dR/dp,    (dR/da)^T lambda = dX/da|_p:
+
+one linear solve with the transposed Newton matrix ``omega D (x) I - blockdiag(df/da)`` gives the
+gradient with respect to *every* parameter at once (the adjoint method). ``X`` is the number the
+solver returns: for the closed-form two-link dynamics the line integral
+``X = (2 pi/M) sum_j (G_x(a_j) - G_x(a_ref)) . (D a)_j`` (see
+:meth:`~magswim.model.shape_dynamics.TwoLinkShapeDynamics.lab_velocity_gain`), otherwise
+``X = (T/M) sum_j xdot(s_j, a_j)``; the gradient is exact for the discrete equations at the
+orbit's ``K`` (to rounding and the solver's Newton tolerance).
+
+``dR/dp`` per parameter:
+
+* waveform coefficients (``bx_mean, bx_cos_n, bx_sin_n, by_mean, by_cos_n, by_sin_n``, in units
+  of ``b_x``): the shape rates are affine in the field, ``f = f_0(a) + F_x(a) b_x(s) +
+  F_y(a) b_y(s)`` (:meth:`evaluate_with_field` with unit fields gives ``F_x, F_y``), so
+  ``df/dc = b_x F_y(a_j) sin(n s_j)`` for ``c = by_sin_n`` and likewise for the others;
+* ``omega``: the field is a function of the phase ``s`` only, so ``dR/domega = D a``;
+* ``eps``: it scales the oscillating part of the field (``by_sin_1`` for the paper's field);
+* ``alpha`` and ``beta`` (two-link models from :meth:`ChainModel.dimensionless`, where ``k =
+  alpha/16`` and ``h1 = beta``): ``f`` is affine in ``k`` and in ``h1`` at fixed ``a`` (the
+  generalised forces are linear in them and the resistance does not depend on them).
+
+The Jacobians ``df/da`` and ``dG_x/da`` are taken by complex-step differentiation for the
+closed-form two-link dynamics (exact to rounding), by central differences otherwise.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from magswim.errors import ParameterError
+from magswim.model.chain import ChainModel
+from magswim.model.shape_dynamics import TwoLinkShapeDynamics, shape_dynamics
+from magswim.parameters.field import FourierField, OscillatingField
+from magswim.solvers.periodic._spectral import fourier_diff_matrix
+from magswim.solvers.periodic.orbit import periodic_orbit
+from magswim.solvers.periodic.result import PeriodicOrbit
+
+#: Names of the waveform coefficients whose gradients are returned (arrays ``batch + (H,)`` for
+#: the harmonics, ``batch`` for the means).
+COEFFICIENTS = ("bx_mean", "bx_cos", "bx_sin", "by_mean", "by_cos", "by_sin")
+
+#: Relative step of the central differences used where no complex step is available.
+_CENTRAL = 1e-5
+
+
+@dataclass
+class Sensitivity:
+    """Gradients of the displacement per cycle and of the speed of periodic orbits.
+
+    Attributes
+    ----------
+    X, V
+        Displacement per cycle [length] and speed [length/time] (as the solver returned them),
+        shape ``batch``.
+    dX, dV
+        Gradients by parameter name: ``"omega"`` [length time], ``"eps"``, the waveform
+        coefficients of :data:`COEFFICIENTS` (per unit of ``b_x``; the harmonics have a trailing
+        axis ``n = 1..harmonics``) and, for two-link models from
+        :meth:`ChainModel.dimensionless`, ``"alpha"`` and ``"beta"``. NaN where the orbit did not
+        converge.
+    harmonics
+        Number of field harmonics ``H`` the coefficient gradients cover.
+    """
+
+    X: np.ndarray
+    V: np.ndarray
+    dX: dict[str, np.ndarray]
+    dV: dict[str, np.ndarray]
+    harmonics: int
+
+
+def _field_coefficients(model: ChainModel, size: int) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """The model's field as Fourier coefficients (units of ``b_x``): means (P,), harmonics
+    (P, H); and ``b_x`` (P,)."""
+    f = model.field
+    if isinstance(f, FourierField):
+        shape = model.batch_shape
+        out = {}
+        for k in COEFFICIENTS:
+            v = np.asarray(getattr(f, k), dtype=float)
+            tail = v.shape[len(f.batch_shape) :]
+            out[k] = np.broadcast_to(v, shape + tail).reshape((size,) + tail)
+        return out, np.full(size, float(f.b_x))
+    eps = np.asarray(getattr(f, "eps", np.nan), dtype=float)
+    phase = float(getattr(f, "phase", 0.0))
+    if isinstance(f, OscillatingField):
+        if f.rotation:
+            raise ParameterError("field.rotation", f.rotation, "0 for sensitivities")
+        b_x = f.b_x
+    elif hasattr(f, "eps") and hasattr(f, "omega") and not isinstance(f, FourierField):
+        b_x = 1.0  # the batched paper field of ChainModel.dimensionless
+    else:
+        raise ParameterError(
+            "field", type(f).__name__, "the paper's OscillatingField or a FourierField"
+        )
+    eps = np.broadcast_to(eps, model.batch_shape).reshape(size)
+    out = {
+        "bx_mean": np.ones(size),
+        "by_mean": np.zeros(size),
+        "bx_cos": np.zeros((size, 1)),
+        "bx_sin": np.zeros((size, 1)),
+        "by_cos": (eps * np.sin(phase))[:, None],
+        "by_sin": (eps * np.cos(phase))[:, None],
+    }
+    return out, np.full(size, float(b_x))
+
+
+def _nodes(orbit_coeffs: np.ndarray, k: int) -> np.ndarray:
+    """Node values (P, M, n) at ``M = 2k + 1`` phases from the orbit's Fourier coefficients."""
+    m = 2 * k + 1
+    return np.fft.irfft(orbit_coeffs[:, : k + 1] * m, n=m, axis=1)
+
+
+def _field_responses(dyn, a: np.ndarray) -> tuple[np.ndarray, ...]:  # noqa: ANN001
+    """``f_0, F_x, F_y`` (P, M, n) and ``x_0, X_x, X_y`` (P, M): the shape rates and the lab
+    x velocity are affine in the field, ``f = f_0 + F_x b_x + F_y b_y``."""
+    zero = np.zeros(a.shape[:2])
+    one = np.ones(a.shape[:2])
+    f0, x0, _ = dyn.evaluate_with_field(a, zero, zero)
+    f1, x1, _ = dyn.evaluate_with_field(a, one, zero)
+    f2, x2, _ = dyn.evaluate_with_field(a, zero, one)
+    return f0, f1 - f0, f2 - f0, x0, x1 - x0, x2 - x0
+
+
+def _state_jacobians(dyn, s: np.ndarray, a: np.ndarray):  # noqa: ANN001, ANN202
+    """``df/da`` (P, M, n, n) and the derivative of the x integrand with respect to ``a``:
+    ``dG_x/da`` (P, M, n, n) for the two-link line integral, ``dxdot/da`` (P, M, n) otherwise."""
+    n = a.shape[-1]
+    if isinstance(dyn, TwoLinkShapeDynamics):
+        h = 1e-30
+        jf, jg = [], []
+        for c in range(n):
+            z = a.astype(complex)
+            z[..., c] += 1j * h
+            jf.append(dyn.evaluate(s, z)[0].imag / h)
+            jg.append(dyn.lab_velocity_gain(z)[0].imag / h)
+        return np.stack(jf, axis=-1), np.stack(jg, axis=-1)
+    jf, jx = [], []
+    for c in range(n):
+        step = _CENTRAL * (1.0 + np.abs(a[..., c]))
+        ap, am = a.copy(), a.copy()
+        ap[..., c] += step
+        am[..., c] -= step
+        fp, xp, _ = dyn.evaluate(s, ap)
+        fm, xm, _ = dyn.evaluate(s, am)
+        jf.append((fp - fm) / (2 * step[..., None]))
+        jx.append((xp - xm) / (2 * step))
+    return np.stack(jf, axis=-1), np.stack(jx, axis=-1)
+
+
+def _param_rates(dyn, s: np.ndarray, a: np.ndarray, name: str, value: float):  # noqa: ANN001, ANN202
+    """``f`` with the two-link parameter ``name`` set to ``value`` (affine in it)."""
+    p = {**dyn.p, name: np.full(dyn.size, value)}
+    return TwoLinkShapeDynamics(dyn.wave, **p).evaluate(s, a)[0]
+
+
+def orbit_sensitivity(
+    model: ChainModel,
+    orbit: PeriodicOrbit | None = None,
+    *,
+    harmonics: int | None = None,
+    **options: object,
+) -> Sensitivity:
+    """Gradients of ``X`` and ``V`` of the periodic orbit(s) of ``model`` by the adjoint method.
+
+    Parameters
+    ----------
+    model
+        A :class:`ChainModel` in the paper's field or a
+        :class:`~magswim.parameters.field.FourierField` (batched two-link models from
+        :meth:`ChainModel.dimensionless`, or one swimmer of any N).
+    orbit
+        The converged orbit of ``model`` (:func:`periodic_orbit`); solved here if not given.
+    harmonics
+        Number ``H`` of field harmonics whose coefficient gradients are returned (default: the
+        field's own, at least 1); gradients for harmonics the field does not contain are the
+        directions in which to add them.
+    **options
+        Passed to :func:`periodic_orbit` when ``orbit`` is not given.
+
+    Returns
+    -------
+    Sensitivity
+        ``X, V`` and their gradients (see :class:`Sensitivity`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from magswim import ChainModel
+    >>> from magswim.solvers.periodic.sensitivity import orbit_sensitivity
+    >>> model = ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.4, omega=np.sqrt(5))
+    >>> sens = orbit_sensitivity(model)
+    >>> round(0.4 * float(sens.dX["eps"]) / float(sens.X), 3)  # 2 for X ~ eps^2 (leading order)
+    1.908
+    """
+    if not isinstance(model, ChainModel):
+        raise ParameterError("model", model, "a magswim ChainModel")
+    if orbit is None:
+        orbit = periodic_orbit(model, **options)  # type: ignore[arg-type]
+    dyn = shape_dynamics(model)
+    P, n = dyn.size, dyn.n
+    coef, b_x = _field_coefficients(model, P)
+    H = max(coef["by_sin"].shape[-1], 1) if harmonics is None else int(harmonics)
+    if H < 1:
+        raise ParameterError("harmonics", harmonics, "an integer >= 1")
+    two_link = isinstance(dyn, TwoLinkShapeDynamics)
+    dimless = two_link and getattr(model, "dimensionless_parameters", None) is not None
+    names = ["omega", "bx_mean", "by_mean"] + (["alpha", "beta"] if dimless else [])
+    dX = {k: np.full(P, np.nan) for k in names}
+    for k in ("bx_cos", "bx_sin", "by_cos", "by_sin"):
+        dX[k] = np.full((P, H), np.nan)
+    X = np.asarray(orbit.X, dtype=float).reshape(P)
+    omega = np.asarray(dyn.omega, dtype=float).reshape(P)
+    coeffs = np.asarray(orbit.coefficients).reshape((P,) + orbit.coefficients.shape[-2:])
+    ok = np.asarray(orbit.success).reshape(P) & np.isfinite(X)
+    kh = np.asarray(orbit.n_harmonics).reshape(P)
+    for k in np.unique(kh[ok]):
+        pts = np.flatnonzero(ok & (kh == k))
+        m = 2 * int(k) + 1
+        sub = dyn.subset(pts) if two_link else dyn
+        a = _nodes(coeffs[pts], int(k))
+        s = np.broadcast_to(2 * np.pi * np.arange(m) / m, (pts.size, m))
+        d = fourier_diff_matrix(m)
+        da = np.einsum("jk,pkc->pjc", d, a)
+        om = omega[pts]
+        jf, jx = _state_jacobians(sub, s, a)
+        # dX/da at fixed p
+        if two_link:
+            gx = sub.lab_velocity_gain(a)[0]
+            g0 = sub.lab_velocity_gain(np.mean(a, axis=1, keepdims=True))[0]
+            gx = gx - g0
+            gX = (2 * np.pi / m) * (
+                np.einsum("pjck,pjc->pjk", jx, da) + np.einsum("ij,pic->pjc", d, gx)
+            )
+        else:
+            gX = (2 * np.pi / om)[:, None, None] / m * jx
+        big = np.broadcast_to(om[:, None, None] * np.kron(d, np.eye(n)), (pts.size, m * n, m * n))
+        big = np.array(big)
+        blk = np.arange(m)[:, None] * n + np.arange(n)[None, :]
+        big[:, blk[:, :, None], blk[:, None, :]] -= jf
+        lam = np.linalg.solve(np.swapaxes(big, 1, 2), gX.reshape(pts.size, m * n, 1))
+        lam = lam.reshape(pts.size, m, n)
+
+        def total(
+            df: np.ndarray, dx_explicit: np.ndarray | float = 0.0, lam: np.ndarray = lam
+        ) -> np.ndarray:
+            # dX/dp = dX/dp|_a + lambda . df/dp  (dR/dp = -df/dp)
+            return dx_explicit + np.sum(lam * df, axis=(1, 2))
+
+        dX["omega"][pts] = (0.0 if two_link else -X[pts] / om) - np.sum(lam * da, axis=(1, 2))
+        _, Fx, Fy, _, Xx, Xy = _field_responses(sub, a)
+        per = (2 * np.pi / om / m)[:, None]  # T/M for the explicit x-velocity term
+        bx = b_x[pts][:, None]
+        basis = {"mean": [np.ones(m)]}
+        nn = np.arange(1, H + 1)[:, None] * np.arange(m)[None, :] * (2 * np.pi / m)
+        basis["cos"], basis["sin"] = list(np.cos(nn)), list(np.sin(nn))
+        for comp, F, Xc in (("bx", Fx, Xx), ("by", Fy, Xy)):
+            for kind, rows in basis.items():
+                vals = []
+                for row in rows:
+                    w = bx * row[None, :]  # d(field)/d(coefficient) at the nodes (P, M)
+                    expl = 0.0 if two_link else np.sum(per * Xc * w, axis=1)
+                    vals.append(total(F * w[..., None], expl))
+                key = f"{comp}_{kind}"
+                if kind == "mean":
+                    dX[key][pts] = vals[0]
+                else:
+                    dX[key][pts] = np.stack(vals, axis=-1)
+        if dimless:
+            f_k1 = _param_rates(sub, s, a, "k", 1.0)
+            f_k0 = _param_rates(sub, s, a, "k", 0.0)
+            dX["alpha"][pts] = total((f_k1 - f_k0) / 16.0)
+            f_h1 = _param_rates(sub, s, a, "h1", 1.0)
+            f_h0 = _param_rates(sub, s, a, "h1", 0.0)
+            dX["beta"][pts] = total(f_h1 - f_h0)
+    # eps scales the oscillating part of the field: dX/deps = sum_c (c/eps) dX/dc
+    harm = ("bx_cos", "bx_sin", "by_cos", "by_sin")
+    eps = np.sqrt(sum(np.sum(np.square(coef[k]), axis=-1) for k in harm))
+    deps = np.zeros(P)
+    for k in harm:
+        c = coef[k]
+        h = min(c.shape[-1], H)
+        deps = deps + np.sum(c[:, :h] * dX[k][:, :h], axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dX["eps"] = np.where(eps > 0, deps / np.where(eps > 0, eps, 1.0), np.nan)
+    dV = {k: (omega.reshape((P,) + (1,) * (v.ndim - 1)) / (2 * np.pi)) * v for k, v in dX.items()}
+    dV["omega"] = X / (2 * np.pi) + dV["omega"]
+    shape = model.batch_shape
+
+    def shaped(v: np.ndarray) -> np.ndarray:
+        out = v.reshape(shape + v.shape[1:])
+        return out[()] if out.ndim == 0 else out
+
+    return Sensitivity(
+        X=shaped(X),
+        V=shaped(np.asarray(orbit.V, dtype=float).reshape(P)),
+        dX={k: shaped(v) for k, v in dX.items()},
+        dV={k: shaped(v) for k, v in dV.items()},
+        harmonics=H,
+    )
+
+
+__all__ = ["COEFFICIENTS", "Sensitivity", "orbit_sensitivity"]
