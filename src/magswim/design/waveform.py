@@ -124,7 +124,7 @@ class WaveformOptimum:
     def field(self, b_x: float = 1.0) -> FourierField:
         """The optimal waveform as a :class:`FourierField` (``omega`` in ``1/t_m`` divided by
         ``t_m``; ``b_x`` the reference field, 1 for a dimensionless swimmer)."""
-        return _field(
+        return waveform_field(
             b_x, self.omega / self.t_m, self.by_cos, self.by_sin, self.bx_cos, self.bx_sin
         )
 
@@ -133,7 +133,8 @@ class WaveformOptimum:
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self).items()}
 
 
-def _field(b_x, omega, by_cos, by_sin, bx_cos=None, bx_sin=None) -> FourierField:  # noqa: ANN001
+def waveform_field(b_x, omega, by_cos, by_sin, bx_cos=None, bx_sin=None) -> FourierField:  # noqa: ANN001
+    """``FourierField(b_x, omega, by_cos=..., by_sin=..., [bx_cos=..., bx_sin=...])``."""
     kw = {"by_cos": list(by_cos), "by_sin": list(by_sin)}
     if bx_cos is not None:
         kw |= {"bx_cos": list(bx_cos), "bx_sin": list(bx_sin)}
@@ -142,8 +143,11 @@ def _field(b_x, omega, by_cos, by_sin, bx_cos=None, bx_sin=None) -> FourierField
 
 # ----------------------------------------------------------------------------- the swimmer
 @dataclass(frozen=True)
-class _Swimmer:
-    """How to build the model for a waveform, and the units of the normalisation."""
+class WaveformSwimmer:
+    """A swimmer for :func:`optimal_waveform`: ``model_for(field)`` builds its model in a
+    :class:`FourierField`; ``b_x`` [model field unit], ``t_m`` [model time] and ``length``
+    [model length] are the units of the normalisation; ``alpha, beta`` its groups (NaN unless
+    two equal links)."""
 
     model_for: Callable[[FourierField], ChainModel]
     b_x: float  # reference field [model units]
@@ -151,9 +155,11 @@ class _Swimmer:
     length: float  # [model length]
     alpha: float
     beta: float
+    batched: bool = False  # model_for accepts a batch of waveforms
 
 
-def _swimmer(alpha: object, beta: object, device: object) -> _Swimmer:
+def waveform_swimmer(alpha: object, beta: object, device: object) -> WaveformSwimmer:
+    """The :class:`WaveformSwimmer` of ``alpha, beta`` (dimensionless two-link) or a device."""
     if device is not None:
         if alpha is not None or beta is not None:
             raise ParameterError("alpha, beta", (alpha, beta), "not given with a device")
@@ -176,15 +182,17 @@ def _swimmer(alpha: object, beta: object, device: object) -> _Swimmer:
             a, b = float(g["alpha"]), float(g["beta"])
         except ParameterError:
             a = b = math.nan
-        return _Swimmer(lambda f: ChainModel(sw, f, joints), dev.field.b_x, t_m, length, a, b)
+        return WaveformSwimmer(
+            lambda f: ChainModel(sw, f, joints), dev.field.b_x, t_m, length, a, b
+        )
     if alpha is None or beta is None:
         raise ParameterError("alpha, beta", (alpha, beta), "both given (or a device)")
     a = check.finite("alpha", alpha)
     b = check.finite("beta", beta)
     if not theory.is_stable(alpha=a, beta=b):
         raise ParameterError("alpha, beta", (a, b), theory.STABLE_REGION)
-    return _Swimmer(
-        lambda f: ChainModel.dimensionless(alpha=a, beta=b, field=f), 1.0, 1.0, 1.0, a, b
+    return WaveformSwimmer(
+        lambda f: ChainModel.dimensionless(alpha=a, beta=b, field=f), 1.0, 1.0, 1.0, a, b, True
     )
 
 
@@ -196,7 +204,7 @@ class _Problem:
 
     def __init__(
         self,
-        swimmer: _Swimmer,
+        swimmer: WaveformSwimmer,
         harmonics: int,
         constraint: str,
         eps_max: float,
@@ -263,7 +271,7 @@ class _Problem:
 
     def field(self, x: np.ndarray) -> FourierField:
         w, c, s, xc, xs = self.unpack(x)
-        return _field(self.sw.b_x, w / self.sw.t_m, c, s, xc, xs)
+        return waveform_field(self.sw.b_x, w / self.sw.t_m, c, s, xc, xs)
 
     # objective ---------------------------------------------------------------------
     def evaluate(self, x: np.ndarray) -> tuple[float, np.ndarray, object]:
@@ -404,7 +412,7 @@ def leading_order_waveform(
     H = check.integer("harmonics", harmonics, minimum=1)
     wv = lo.best_single_harmonic_frequency(alpha=alpha, beta=beta)
     w_hi = math.inf if max_frequency is None else float(max_frequency)
-    sw = _Swimmer(lambda f: None, 1.0, 1.0, 1.0, alpha, beta)  # type: ignore[arg-type,return-value]
+    sw = WaveformSwimmer(lambda f: None, 1.0, 1.0, 1.0, alpha, beta)  # type: ignore[arg-type,return-value]
     lo_b = (math.log(wv) - math.log(50.0), min(math.log(wv) + math.log(50.0), math.log(w_hi)))
     prob = _Problem(sw, H, constraint, 1.0, None, False, lo_b)
     n = np.arange(1, H + 1)
@@ -472,26 +480,38 @@ def _constraint(name: object) -> str:
     return key
 
 
-def _best_sinusoid(sw: _Swimmer, amp: float, eps_max: float, bounds, w_guess: float):  # noqa: ANN001, ANN202
+def _best_sinusoid(sw: WaveformSwimmer, amp: float, eps_max: float, bounds, w_guess: float):  # noqa: ANN001, ANN202
     """Best frequency of ``b_y = amp sin(omega t)``: a scan, then a bounded Brent search."""
     scale = sw.t_m / (eps_max**2 * sw.length)
     count = [0]
 
     def v(logw: float) -> float:
         count[0] += 1
-        orb = periodic_orbit(sw.model_for(_field(sw.b_x, math.exp(logw) / sw.t_m, [0.0], [amp])))
+        orb = periodic_orbit(
+            sw.model_for(waveform_field(sw.b_x, math.exp(logw) / sw.t_m, [0.0], [amp]))
+        )
         return float(orb.V) * scale if orb.status.ok else -1.0
 
     lo_w, hi_w = bounds
-    grid = np.linspace(lo_w, hi_w, 13)
-    grid = np.union1d(grid, [min(max(math.log(w_guess), lo_w), hi_w)])
-    vals = np.array([v(g) for g in grid])
+    guess = min(max(math.log(w_guess), lo_w), hi_w)
+    if sw.batched:  # one batched solve of a fine scan
+        step = min(0.1, (hi_w - lo_w) / 4)
+        grid = np.unique(np.clip(guess + step * np.arange(-40, 41), lo_w, hi_w))
+        orb = periodic_orbit(
+            sw.model_for(waveform_field(sw.b_x, np.exp(grid) / sw.t_m, [0.0], [amp]))
+        )
+        count[0] += grid.size
+        vals = np.where(orb.success, np.asarray(orb.V) * scale, -1.0)
+    else:
+        step = min(0.35, (hi_w - lo_w) / 4)
+        grid = np.unique(np.clip(guess + step * np.arange(-8, 9), lo_w, hi_w))
+        vals = np.array([v(g) for g in grid])
     i = int(np.argmax(vals))
     if vals[i] <= 0:
         raise ParameterError(
             "swimmer", "no stable periodic orbit", "a swimmer with a stable orbit at some frequency"
         )
-    a, b = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+    a, b = max(grid[i] - step, lo_w), min(grid[i] + step, hi_w)
     res = optimize.minimize_scalar(
         lambda g: -v(g), bounds=(a, b), method="bounded", options={"xatol": 1e-9}
     )
@@ -545,7 +565,7 @@ def optimal_waveform(
     constraint = _constraint(constraint)
     H = check.integer("harmonics", harmonics, minimum=1)
     eps_max = check.positive("eps_max", eps_max)
-    sw = _swimmer(alpha, beta, device)
+    sw = waveform_swimmer(alpha, beta, device)
     if max_field is not None and not vary_bx:
         raise ParameterError("max_field", max_field, "given only with vary_bx")
     b_max = None
@@ -651,6 +671,9 @@ def optimal_waveform(
 __all__ = [
     "CONSTRAINTS",
     "WaveformOptimum",
+    "WaveformSwimmer",
+    "waveform_field",
+    "waveform_swimmer",
     "leading_order_waveform",
     "optimal_waveform",
     "peak_values",

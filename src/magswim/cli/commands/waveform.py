@@ -1,0 +1,335 @@
+"""``magswim waveform``: the field waveform that makes a swimmer fastest under a coil limit."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from magswim.cli.commands._common import print_json
+
+NAME = "waveform"
+HELP = "optimal field waveform: maximise V over the Fourier coefficients of b_y and omega"
+DESCRIPTION = """\
+Maximise the exact mean speed V over the Fourier coefficients of b_y(t) (n = 1..H, and of b_x(t)
+with --vary-bx) and the frequency omega, for a two-link swimmer (--alpha --beta) or a device
+(--device, any N), subject to a coil limit:
+  --constraint peak (default): max_t |b_y(t)| <= eps_max b_x (with --vary-bx: |B(t)| <= B_max),
+      enforced on 64 H phases during the optimisation and verified on 16x as many afterwards;
+  --constraint rms: the RMS of b_y <= eps_max b_x/sqrt(2), the sinusoid's.
+Only stable orbits count. Gradients are exact (adjoint of the harmonic-balance equations).
+
+Reports omega [1/t_m], V_norm = V/(eps_max^2 l/t_m) (a sinusoid of amplitude eps_max gives the
+usual V_norm of eq. 8), the best sinusoid under the same limit (its frequency optimised), the
+gain, the coefficients b_y_cos, b_y_sin (units of b_x) and the verified max |b_y|. With a device,
+--max-field and --max-frequency take physical units ("4 mT", "30 Hz") and the frequency and
+speed are also given in Hz and um/s.
+
+examples:
+  magswim waveform --alpha 5 --beta 0 --eps-max 0.4 --harmonics 7 --json
+  magswim waveform --alpha 5 --beta 0 --constraint rms --harmonics 3
+  magswim waveform --device example --harmonics 5 --out waveform-example
+"""
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    from magswim.cli.commands._common import finite_float, positive_int
+    from magswim.cli.commands._device import add_device_argument
+
+    parser.add_argument("--alpha", type=finite_float, help="alpha = t_m/t_k (no unit)")
+    parser.add_argument("--beta", type=finite_float, help="beta = h1/h2 (no unit)")
+    add_device_argument(parser, required=False)
+    parser.add_argument(
+        "--eps-max",
+        type=finite_float,
+        help="limit on |b_y| (peak) or sqrt(2) RMS(b_y), in units of b_x (default 0.4, or the "
+        "device's b_y/b_x)",
+    )
+    parser.add_argument(
+        "--max-field",
+        metavar="B",
+        help="the limit as a field: without --vary-bx the peak |b_y| (instead of --eps-max), "
+        "with it the peak |B| (default sqrt(b_x^2 + b_y,max^2)); units of b_x, or with a "
+        "device a field in T or with units ('4 mT')",
+    )
+    parser.add_argument(
+        "--max-frequency",
+        metavar="F",
+        help="highest fundamental frequency: omega in 1/t_m, or with a device a frequency in Hz "
+        "or with units (default 50 omega_v)",
+    )
+    parser.add_argument(
+        "--harmonics", type=positive_int, default=5, help="number of harmonics H (default 5)"
+    )
+    parser.add_argument("--constraint", default="peak", help="coil limit: peak (default) or rms")
+    parser.add_argument(
+        "--vary-bx", action="store_true", help="optimise b_x(t) too (its mean stays b_x)"
+    )
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write waveform.png/.pdf, gait.png/.pdf, animation.gif and waveform.csv into DIR",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=run)
+
+
+def _field_value(text: str, flag: str, device) -> float:  # noqa: ANN001
+    from magswim.errors import ParameterError
+    from magswim.parameters.quantities import to_si
+
+    try:
+        v = float(text)
+    except ValueError:
+        if device is None:
+            raise ParameterError(flag, text, "a number in units of b_x (no device)") from None
+        v = to_si(text.strip(), flag, "magnetic_field")
+        return v / device.field.b_x
+    if not (math.isfinite(v) and v > 0):
+        raise ParameterError(flag, text, "> 0")
+    return v / device.field.b_x if device is not None else v
+
+
+def _frequency_value(text: str, flag: str, device, t_m: float) -> float:  # noqa: ANN001
+    """The fundamental bound as ``omega t_m``."""
+    from magswim.cli.commands._device import frequency_value
+    from magswim.errors import ParameterError
+
+    if device is None:
+        try:
+            v = float(text)
+        except ValueError:
+            raise ParameterError(flag, text, "omega in units of 1/t_m (no device)") from None
+        if not (math.isfinite(v) and v > 0):
+            raise ParameterError(flag, text, "> 0 [1/t_m]")
+        return v
+    return 2 * math.pi * frequency_value(text, flag) * t_m
+
+
+def run(args: argparse.Namespace) -> int:
+    from magswim.errors import ParameterError
+
+    device = None
+    if args.device is not None:
+        if args.alpha is not None or args.beta is not None:
+            raise ParameterError("--alpha/--beta", (args.alpha, args.beta), "not with --device")
+        from magswim.parameters.device import load_device
+
+        device = load_device(args.device)
+    elif args.alpha is None or args.beta is None:
+        raise ParameterError("--alpha, --beta", (args.alpha, args.beta), "both given, or --device")
+    if args.harmonics < 1:
+        raise ParameterError("--harmonics", args.harmonics, "an integer >= 1")
+    constraint = str(args.constraint).lower()
+    if constraint not in ("peak", "rms"):
+        raise ParameterError("--constraint", args.constraint, "peak or rms")
+    eps_max = args.eps_max
+    if eps_max is not None and not eps_max > 0:
+        raise ParameterError("--eps-max", eps_max, "> 0 (units of b_x)")
+    max_field = None
+    if args.max_field is not None:
+        b = _field_value(args.max_field, "--max-field", device)
+        if args.vary_bx:
+            max_field = b
+        elif eps_max is not None:
+            raise ParameterError("--max-field", args.max_field, "not with --eps-max (one limit)")
+        else:
+            eps_max = b
+    if eps_max is None:
+        eps_max = device.field.eps if device is not None else 0.4
+        if not eps_max > 0:
+            raise ParameterError("--eps-max", eps_max, "> 0 (the device's b_y is 0: give one)")
+    from magswim.design.waveform import optimal_waveform, waveform_swimmer
+
+    t_m = 1.0
+    if device is not None:
+        t_m = waveform_swimmer(None, None, device).t_m
+    wmax = None
+    if args.max_frequency is not None:
+        wmax = _frequency_value(args.max_frequency, "--max-frequency", device, t_m)
+    out_dir = None
+    if args.out is not None:
+        from magswim import _validation as check
+
+        out_dir = check.output_path("--out", args.out, directory=True)
+    opt = optimal_waveform(
+        alpha=args.alpha,
+        beta=args.beta,
+        device=device,
+        eps_max=eps_max,
+        harmonics=args.harmonics,
+        constraint=constraint,
+        vary_bx=args.vary_bx,
+        max_field=max_field,
+        max_frequency=wmax,
+    )
+    res = {
+        "omega": opt.omega,
+        "V_norm": opt.V_norm,
+        "V_norm_sinusoid": opt.V_norm_sinusoid,
+        "omega_sinusoid": opt.omega_sinusoid,
+        "gain": opt.gain,
+        "b_y_cos": list(opt.by_cos),
+        "b_y_sin": list(opt.by_sin),
+    }
+    if opt.vary_bx:
+        res |= {"b_x_cos": list(opt.bx_cos), "b_x_sin": list(opt.bx_sin)}  # type: ignore[arg-type]
+    res |= {
+        "constraint": opt.constraint,
+        "eps_max": opt.eps_max,
+        "harmonics": opt.harmonics,
+        "max_abs_b_y": opt.max_abs_b_y,
+        "max_abs_B": opt.max_abs_B,
+        "rms_b_y": opt.rms_b_y,
+        "X_norm": opt.X_norm,
+        "floquet_max": opt.floquet_max,
+        "evaluations": opt.evaluations,
+        "message": opt.message,
+    }
+    if opt.max_field is not None:
+        res["max_field"] = opt.max_field
+    units = {
+        "omega": "1/t_m",
+        "V_norm": "eps_max^2 l/t_m",
+        "V_norm_sinusoid": "eps_max^2 l/t_m",
+        "omega_sinusoid": "1/t_m",
+        "b_y_cos": "b_x",
+        "b_y_sin": "b_x",
+        "max_abs_b_y": "b_x",
+        "max_abs_B": "b_x",
+        "rms_b_y": "b_x",
+        "X_norm": "eps_max^2 l",
+    }
+    if device is not None:
+        scale = opt.eps_max**2 * opt.length / opt.t_m
+        res |= {
+            "device": device.name,
+            "frequency": opt.omega / (2 * math.pi * opt.t_m),
+            "frequency_sinusoid": opt.omega_sinusoid / (2 * math.pi * opt.t_m),
+            "V": opt.V_norm * scale,
+            "V_sinusoid": opt.V_norm_sinusoid * scale,
+            "b_x": device.field.b_x,
+            "t_m": opt.t_m,
+            "l": opt.length,
+        }
+        units |= {"frequency": "Hz", "frequency_sinusoid": "Hz", "V": "m/s", "V_sinusoid": "m/s",
+                  "b_x": "T", "t_m": "s", "l": "m"}  # fmt: skip
+    files = []
+    if out_dir is not None:
+        files = write_outputs(opt, out_dir, device)
+    res["units"] = units
+    if args.json:
+        print_json(res | {"files": [str(p) for p in files]})
+        return 0
+    _print_text(opt, res, device)
+    for p in files:
+        print(f"wrote {p}")
+    return 0
+
+
+def _print_text(opt, res: dict, device) -> None:  # noqa: ANN001
+    lim = {"peak": "max |b_y| <=", "rms": "sqrt(2) RMS(b_y) <="}[opt.constraint]
+    if opt.vary_bx and opt.constraint == "peak":
+        lim_text = f"max |B| <= {opt.max_field:.6g} b_x"
+    else:
+        lim_text = f"{lim} {opt.eps_max:.6g} b_x"
+    who = f"device {device.name}" if device is not None else (
+        f"alpha = {opt.alpha:.6g}, beta = {opt.beta:.6g}")  # fmt: skip
+    print(f"optimal waveform for {who}, {opt.harmonics} harmonics, {lim_text}:")
+    freq = f" ({res['frequency']:.6g} Hz)" if device is not None else ""
+    print(f"  omega = {opt.omega:.6g} [1/t_m]{freq}")
+    print(f"  V = {opt.V_norm:.6g} [eps_max^2 l/t_m]" + (
+        f" = {res['V'] * 1e6:.4g} um/s" if device is not None else ""))  # fmt: skip
+    fs = f" ({res['frequency_sinusoid']:.6g} Hz)" if device is not None else ""
+    print(f"  best sinusoid: V = {opt.V_norm_sinusoid:.6g} [eps_max^2 l/t_m] at omega = "
+          f"{opt.omega_sinusoid:.6g} [1/t_m]{fs}")  # fmt: skip
+    print(f"  gain = {opt.gain:.4f}")
+    cols = [("b_y cos", opt.by_cos), ("b_y sin", opt.by_sin)]
+    if opt.vary_bx:
+        cols += [("b_x cos", opt.bx_cos), ("b_x sin", opt.bx_sin)]
+    top = max(abs(v) for _, c in cols for v in c) or 1.0
+    print("  coefficients of cos(n omega t), sin(n omega t) [b_x]:")
+    print("     n" + "".join(f"{name:>13s}" for name, _ in cols))
+    for n in range(opt.harmonics):
+        vals = [c[n] if abs(c[n]) > 1e-10 * top else 0.0 for _, c in cols]
+        print(f"  {n + 1:4d}" + "".join(f"{v:13.6g}" for v in vals))
+    print(f"  verified: max |b_y| = {opt.max_abs_b_y:.9g} b_x, max |B| = {opt.max_abs_B:.6g} b_x,"
+          f" RMS(b_y) = {opt.rms_b_y:.6g} b_x; max |Floquet multiplier| = "
+          f"{opt.floquet_max:.3g} (stable)")  # fmt: skip
+    print(f"  ({opt.evaluations} periodic solves; {opt.message})")
+
+
+def write_outputs(opt, out_dir, device) -> list:  # noqa: ANN001
+    """Figures of the waveform and the gait, an animation and a CSV of the waveform."""
+    import numpy as np
+
+    from magswim.design.waveform import waveform_field, waveform_swimmer
+    from magswim.plotting import animation as anim
+    from magswim.plotting.style import COLORS, new_figure, save
+    from magswim.solvers import periodic_orbit, simulate
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sw = waveform_swimmer(None if device else opt.alpha, None if device else opt.beta, device)
+    b_x = sw.b_x
+    amp = opt.eps_max if opt.max_field is None else math.sqrt(opt.max_field**2 - 1)
+    fields = {
+        "optimal": opt.field(b_x),
+        "sinusoid": waveform_field(b_x, opt.omega_sinusoid / opt.t_m, [0.0], [amp]),
+    }
+    phase = np.linspace(0, 1, 401)
+    files = []
+    # the waveform over one period
+    fig, ax = new_figure(width=5.0, height=2.8)
+    a = ax[0, 0]
+    comps = {k: f.components(2 * np.pi * phase) for k, f in fields.items()}
+    a.plot(phase, comps["optimal"][1], label=f"optimal b_y (H = {opt.harmonics})")
+    a.plot(phase, comps["sinusoid"][1], "--", label="best sinusoid b_y")
+    if opt.vary_bx:
+        a.plot(phase, comps["optimal"][0], label="optimal b_x")
+    if opt.constraint == "peak" and not opt.vary_bx:
+        for sgn in (1, -1):
+            a.axhline(sgn * opt.eps_max, color="0.5", lw=0.8, ls=":")
+    a.set_xlabel("t/T (one period of each)")
+    a.set_ylabel("field / b_x")
+    a.set_title(f"gain {opt.gain:.3f} over the sinusoid ({opt.constraint} limit)")
+    a.legend(loc="lower left")
+    files += save(fig, out_dir / "waveform.png")
+    # the gait over one period: theta, phi_j and x, from the periodic orbit
+    fig, axes = new_figure(ncols=1, nrows=2, width=5.0, height=4.2)
+    for k, f in fields.items():
+        model = sw.model_for(f)
+        orbit = periodic_orbit(model)
+        period = float(orbit.period)
+        a0 = orbit.shape_at(0.0)
+        traj = simulate(model, period, np.concatenate([[0.0, 0.0], a0]),
+                        t_eval=phase * period, n_eval=None)  # fmt: skip
+        q = traj.q
+        ls = "-" if k == "optimal" else "--"
+        axes[0, 0].plot(phase, q[:, 2], ls, color=COLORS[0], label=f"theta ({k})")
+        for j in range(3, q.shape[1]):
+            axes[0, 0].plot(phase, q[:, j], ls, color=COLORS[j - 2], label=f"phi_{j - 2} ({k})")
+        axes[1, 0].plot(phase, q[:, 0] / sw.length, ls, color=COLORS[0], label=f"x ({k})")
+    axes[0, 0].set_ylabel("angle [rad]")
+    axes[0, 0].legend(fontsize=6, ncol=2)
+    axes[1, 0].set_xlabel("t/T")
+    axes[1, 0].set_ylabel("x [l]" if device is None else "x [link length]")
+    axes[0, 0].set_title("gait over one period (periodic orbit): optimal solid, sinusoid dashed")
+    axes[1, 0].legend(fontsize=7)
+    files += save(fig, out_dir / "gait.png")
+    # an animation of the optimal waveform (two periods)
+    movie = anim.write_movie(
+        sw.model_for(fields["optimal"]), out_dir / "animation.gif", periods=2,
+        frames_per_period=30, dpi=60, time_unit="t_m" if device is None else "s",
+        length_unit="l" if device is None else "m",
+    )  # fmt: skip
+    files.append(movie.path)
+    # the waveform as a table
+    csv = out_dir / "waveform.csv"
+    s = 2 * np.pi * phase[:-1]
+    bx, by = fields["optimal"].components(s)
+    by_sin = fields["sinusoid"].components(s)[1]
+    rows = ["t_over_T,b_x_over_b_x,b_y_over_b_x,sinusoid_b_y_over_b_x"]
+    rows += [f"{p:.6f},{x:.12g},{y:.12g},{z:.12g}" for p, x, y, z in
+             zip(phase[:-1], np.broadcast_to(bx, s.shape), by, by_sin, strict=True)]  # fmt: skip
+    csv.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    files.append(csv)
+    return files
