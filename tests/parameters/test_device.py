@@ -221,3 +221,61 @@ def test_table_one_presets_follow_their_stated_estimates(name):
     w_v = theory.omega_v(alpha=g["alpha"], beta=g["beta"]) / g["t_m"]
     assert w_v / (2 * np.pi) == pytest.approx(exp.f_v_Hz, rel=1e-3)
     assert all(("taken" in v) or ("estimated" in v) or ("paper" in v) for v in d.sources.values())
+
+
+# ---------------------------------------------------------------------- waveforms in [field]
+WAVE = EXAMPLE.replace(
+    'b_y = "4 mT"',
+    'b_y_sin = [0.8, 0.0, "0.5 mT"]\nb_y_cos = [0.0, 0.1]\nb_x_cos = [0.0, 0.05]\n'
+    'frequency = "14 Hz"',
+)
+
+
+def test_waveform_keys_give_a_fourier_field():
+    from magswim import FourierField, march_gait
+
+    d = parse_device(WAVE, "wave.toml")
+    assert d.field.has_waveform
+    # numbers are in units of b_x, strings are fields: 0.5 mT / 5 mT = 0.1
+    assert d.field.b_y_sin == pytest.approx((0.8, 0.0, 0.1))
+    assert d.field.b_y == pytest.approx(5e-3 * math.sqrt(0.8**2 + 0.1**2 + 0.1**2))
+    model = device_model(d)
+    f = model.field
+    assert isinstance(f, FourierField)
+    t = np.linspace(0, 0.1, 7)
+    w = 2 * np.pi * 14.0
+    by = 5e-3 * (0.8 * np.sin(w * t) + 0.1 * np.sin(3 * w * t) + 0.1 * np.cos(2 * w * t))
+    bx = 5e-3 * (1 + 0.05 * np.cos(2 * w * t))
+    np.testing.assert_allclose(f.B(t), np.stack([bx, by], -1), rtol=1e-12, atol=1e-18)
+    # the device model in the waveform: periodic orbit against time-marching (independent; X is
+    # ~6e-7 m, so march_gait's absolute floor atol_X is lowered to 1e-16 m to settle it to 1e-8)
+    march = march_gait(model, atol_X=1e-16)
+    np.testing.assert_allclose(periodic_gait(model).X, march.X, rtol=1e-7)
+
+
+def test_waveform_round_trips_and_scales_with_b_y():
+    d = parse_device(WAVE, "wave.toml")
+    again = parse_device(d.to_toml(), "again.toml")
+    assert again.field == d.field
+    # field.b_y of a waveform is its equivalent amplitude: setting it scales the waveform
+    half = d.with_values({"field.b_y": d.field.b_y / 2})
+    assert half.field.b_y_sin == pytest.approx(tuple(c / 2 for c in d.field.b_y_sin))
+    assert half.field.b_x_cos == d.field.b_x_cos
+
+
+@pytest.mark.parametrize(
+    ("replace", "match"),
+    [
+        ("b_y_cos = [0.0, 0.1]", "b_y_cos = 0.1"),
+        ("b_y_cos = [0.0, 0.1]", "b_y_cos = []"),
+        ("b_y_cos = [0.0, 0.1]", 'b_y_cos = ["1 Hz"]'),
+        ("b_y_cos = [0.0, 0.1]", "b_y_cos = [true]"),
+        ("b_y_cos = [0.0, 0.1]", 'b_y_cos = [0.1]\nb_y = "4 mT"'),
+    ],
+)
+def test_waveform_errors_are_one_line(replace, match):
+    text = WAVE.replace(replace, match)
+    with pytest.raises(ParameterError) as err:
+        parse_device(text, "bad.toml")
+    msg = str(err.value)
+    assert "\n" not in msg and "bad.toml: field.b_y" in msg

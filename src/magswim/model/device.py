@@ -17,7 +17,8 @@ def joint_law(joint: Joint) -> JointLaw:
 
 
 def device_model(device: Device, frequency: float | None = None) -> ChainModel:
-    """The model of ``device`` driven at ``frequency`` [Hz] (default: the file's frequency).
+    """The model of ``device`` driven at ``frequency`` [Hz] (default: the file's frequency),
+    in the file's waveform (a :class:`~magswim.parameters.field.FourierField`) when it gives one.
 
     Examples
     --------
@@ -28,7 +29,9 @@ def device_model(device: Device, frequency: float | None = None) -> ChainModel:
     """
     return ChainModel(
         device.swimmer(),
-        device.oscillating_field(frequency),
+        device.fourier_field(frequency)
+        if device.field.has_waveform
+        else device.oscillating_field(frequency),
         tuple(joint_law(j) for j in device.joints),
     )
 

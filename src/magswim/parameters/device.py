@@ -56,7 +56,7 @@ from pathlib import Path
 
 from magswim.errors import ParameterError
 from magswim.parameters import units
-from magswim.parameters.field import OscillatingField
+from magswim.parameters.field import FourierField, OscillatingField
 from magswim.parameters.quantities import SI_UNITS, to_si
 from magswim.parameters.swimmer import Swimmer
 
@@ -79,6 +79,10 @@ _JOINT_KINDS = {
 }
 _FIELD_KINDS = {"b_x": "magnetic_field", "b_y": "magnetic_field", "frequency": "frequency"}
 _FLUID_KINDS = {"viscosity": "viscosity"}
+#: Waveform keys of ``[field]``: coefficients (units of ``b_x``, or fields with units).
+_WAVE_KEYS = ("b_x_cos", "b_x_sin", "b_y_cos", "b_y_sin")
+#: Most harmonics a waveform may give.
+MAX_WAVE_HARMONICS = 64
 
 
 @dataclass(frozen=True)
@@ -121,16 +125,32 @@ class Joint:
 
 @dataclass(frozen=True)
 class FieldSpec:
-    """``B(t) = (b_x, b_y sin(2 pi f t))`` [T]; ``frequency`` [Hz] optional."""
+    """``B(t) = (b_x, b_y sin(2 pi f t))`` [T]; ``frequency`` [Hz] optional.
+
+    With a waveform (the ``[field]`` keys ``b_x_cos, b_x_sin, b_y_cos, b_y_sin``: coefficients
+    of ``cos(2 pi n f t)``, ``sin(2 pi n f t)``, ``n = 1, 2, ...``, in units of ``b_x``) the field
+    is the :class:`~magswim.parameters.field.FourierField` ``b_x (1 + sum_n ..., sum_n ...)``
+    (:meth:`Device.fourier_field`), and ``b_y`` is the equivalent amplitude of ``b_y(t)``, ``b_x
+    sqrt(sum_n (b_y_cos_n^2 + b_y_sin_n^2))`` (the amplitude of the sinusoid of the same power).
+    """
 
     b_x: float
     b_y: float
     frequency: float | None = None
+    b_x_cos: tuple[float, ...] = ()
+    b_x_sin: tuple[float, ...] = ()
+    b_y_cos: tuple[float, ...] = ()
+    b_y_sin: tuple[float, ...] = ()
 
     @property
     def eps(self) -> float:
         """``eps = b_y/b_x``."""
         return self.b_y / self.b_x
+
+    @property
+    def has_waveform(self) -> bool:
+        """Whether the file gives a waveform (any of the four coefficient keys)."""
+        return bool(self.b_x_cos or self.b_x_sin or self.b_y_cos or self.b_y_sin)
 
 
 @dataclass(frozen=True)
@@ -192,6 +212,19 @@ class Device:
             raise ParameterError("frequency", f, "> 0 [Hz]")
         return OscillatingField(self.field.b_x, self.field.eps, 2.0 * math.pi * float(f))
 
+    def fourier_field(self, frequency: float | None = None) -> FourierField:
+        """The field at ``frequency`` [Hz] (default: the file's) as a :class:`FourierField`:
+        the file's waveform, or the sinusoid ``b_y sin(2 pi f t)`` when it gives none."""
+        osc = self.oscillating_field(frequency)
+        fs = self.field
+        if not fs.has_waveform:
+            return FourierField.from_oscillating(osc)
+        by_sin = fs.b_y_sin if (fs.b_y_cos or fs.b_y_sin) else (fs.eps,)
+        return FourierField(
+            fs.b_x, osc.omega, bx_cos=fs.b_x_cos, bx_sin=fs.b_x_sin, by_cos=fs.b_y_cos,
+            by_sin=by_sin,
+        )  # fmt: skip
+
     def groups(self, frequency: float | None = None) -> dict[str, float]:
         """The paper's groups of a two-link device with equal links: ``t_m`` [s], ``t_k`` [s],
         ``alpha``, ``beta``, ``eps`` and, with a frequency [Hz], ``omega = 2 pi f t_m``."""
@@ -250,6 +283,13 @@ class Device:
             v = float(value)
             if part == "fluid":
                 viscosity = v
+            elif part == "field" and attr == "b_y" and (field.b_y_cos or field.b_y_sin):
+                # a waveform of b_y: b_y is its equivalent amplitude, so scale the waveform
+                k = v / field.b_y if field.b_y else 0.0
+                field = dataclasses.replace(
+                    field, b_y=v, b_y_cos=tuple(k * c for c in field.b_y_cos),
+                    b_y_sin=tuple(k * c for c in field.b_y_sin),
+                )  # fmt: skip
             elif part == "field":
                 field = dataclasses.replace(field, **{attr: v})
             elif part in ("link", "links"):
@@ -290,9 +330,15 @@ class Device:
                 out.append(f'stiffness = "{j.stiffness!r} N m"')
             else:
                 out += [f'k_tilde = "{j.k_tilde!r} N/m"', f'l0 = "{j.l0!r} m"', f'b = "{j.b!r} m"']
-        out += ["", "[field]", f'b_x = "{self.field.b_x!r} T"', f'b_y = "{self.field.b_y!r} T"']
-        if self.field.frequency is not None:
-            out.append(f'frequency = "{self.field.frequency!r} Hz"')
+        fs = self.field
+        out += ["", "[field]", f'b_x = "{fs.b_x!r} T"']
+        if not (fs.b_y_cos or fs.b_y_sin):
+            out.append(f'b_y = "{fs.b_y!r} T"')
+        if fs.frequency is not None:
+            out.append(f'frequency = "{fs.frequency!r} Hz"')
+        for key in _WAVE_KEYS:
+            if getattr(fs, key):
+                out.append(f"{key} = [{', '.join(repr(c) for c in getattr(fs, key))}]")
         if self.sources:
             out += ["", "[sources]"] + [
                 f"{_toml_str(k)} = {_toml_str(v)}" for k, v in self.sources.items()
@@ -369,6 +415,28 @@ def _positive(source: str, key: str, name: str, v: float, unit: str) -> float:
     if not v > 0:
         raise ParameterError(f"{source}: {key}.{name}", v, f"> 0 [{unit}]")
     return v
+
+
+def _wave(source: str, table: Mapping, key: str, b_x: float) -> tuple[float, ...]:
+    """Waveform coefficients in units of ``b_x``: a list of numbers (units of ``b_x``) or of
+    fields with units (``"1 mT"``, divided by ``b_x``)."""
+    raw = table[key]
+    name = f"{source}: field.{key}"
+    valid = (
+        f"a list of 1 to {MAX_WAVE_HARMONICS} coefficients (numbers in units of b_x, or fields "
+        "with units such as '1 mT')"
+    )
+    if not isinstance(raw, list) or not 1 <= len(raw) <= MAX_WAVE_HARMONICS:
+        raise ParameterError(name, raw, valid)
+    out = []
+    for item in raw:
+        if isinstance(item, bool) or not isinstance(item, int | float | str):
+            raise ParameterError(name, raw, valid)
+        v = to_si(item, name, "magnetic_field") / b_x if isinstance(item, str) else float(item)
+        if not math.isfinite(v):
+            raise ParameterError(name, raw, valid)
+        out.append(v)
+    return tuple(out)
 
 
 def _link(source: str, i: int, raw: object, viscosity: float | None) -> Link:
@@ -454,11 +522,19 @@ def parse_device(text: str, source: str = "<string>") -> Device:
     joints = tuple(_joint(source, i + 1, r) for i, r in enumerate(raw_joints))
     if "field" not in data:
         raise ParameterError(f"{source}: field", None, "given ([field] with b_x and b_y)")
-    ft = _table(source, "field", data["field"], _FIELD_KINDS)
+    ft = _table(source, "field", data["field"], {**_FIELD_KINDS, **dict.fromkeys(_WAVE_KEYS)})
     b_x = _positive(
         source, "field", "b_x", _required(source, "field", ft, "b_x", "magnetic_field"), "T"
     )
-    b_y = _required(source, "field", ft, "b_y", "magnetic_field")
+    wave = {k: _wave(source, ft, k, b_x) for k in _WAVE_KEYS if k in ft}
+    if "b_y" in ft and ("b_y_cos" in wave or "b_y_sin" in wave):
+        raise ParameterError(
+            f"{source}: field.b_y", ft["b_y"], "not given with b_y_cos/b_y_sin (they give b_y(t))"
+        )
+    if "b_y_cos" in wave or "b_y_sin" in wave:
+        b_y = b_x * math.sqrt(sum(c * c for k in ("b_y_cos", "b_y_sin") for c in wave.get(k, ())))
+    else:
+        b_y = _required(source, "field", ft, "b_y", "magnetic_field")
     if b_y < 0:
         raise ParameterError(f"{source}: field.b_y", ft["b_y"], ">= 0 [T]")
     freq = None
@@ -481,7 +557,7 @@ def parse_device(text: str, source: str = "<string>") -> Device:
         viscosity=math.nan if viscosity is None else viscosity,
         links=links,
         joints=joints,
-        field=FieldSpec(b_x, b_y, freq),
+        field=FieldSpec(b_x, b_y, freq, **wave),
         source=source,
         description=data.get("description", ""),
         sources=dict(srcs),

@@ -312,7 +312,7 @@ def write_outputs(opt, out_dir, device) -> list:  # noqa: ANN001
     axes[0, 0].legend(fontsize=6, ncol=2)
     axes[1, 0].set_xlabel("t/T")
     axes[1, 0].set_ylabel("x [l]" if device is None else "x [link length]")
-    axes[0, 0].set_title("gait over one period (periodic orbit): optimal solid, sinusoid dashed")
+    axes[0, 0].set_title("one period: optimal (solid), sinusoid (dashed)")
     axes[1, 0].legend(fontsize=7)
     files += save(fig, out_dir / "gait.png")
     # an animation of the optimal waveform (two periods)
