@@ -19,6 +19,7 @@ nav:
   - User guide: user-guide.md
   - Units and device files: units.md
   - Fitting and design: fitting.md
+  - Optimal waveforms: waveforms.md
   - The model: model.md
   - Theory: theory.md
   - Sweeps: sweeps.md

@@ -47,6 +47,8 @@ if TYPE_CHECKING:
         exact_optimum,
         leading_order_optimum,
     )
+    from magswim.design.waveform import WaveformOptimum, optimal_waveform
+    from magswim.solvers.periodic.sensitivity import Sensitivity, orbit_sensitivity
     from magswim.sweeps import open_sweep, sweep
 
 __version__ = "0.1.0"
@@ -67,6 +69,8 @@ _LAZY = {
         ),
         "magswim.design",
     ),
+    **dict.fromkeys(("WaveformOptimum", "optimal_waveform"), "magswim.design.waveform"),
+    **dict.fromkeys(("Sensitivity", "orbit_sensitivity"), "magswim.solvers.periodic.sensitivity"),
 }
 
 
@@ -97,10 +101,12 @@ __all__ = [
     "ParameterError",
     "PeriodicOrbit",
     "PreloadedSpring",
+    "Sensitivity",
     "SolverStatus",
     "Swimmer",
     "TransientNotSettledError",
     "Trajectory",
+    "WaveformOptimum",
     "design_point",
     "dimensionless_groups",
     "displacement_bound_case_I",
@@ -109,6 +115,8 @@ __all__ = [
     "leading_order_optimum",
     "march_gait",
     "measure_gait",
+    "optimal_waveform",
+    "orbit_sensitivity",
     "open_sweep",
     "periodic_gait",
     "periodic_orbit",

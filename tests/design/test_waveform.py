@@ -1,5 +1,6 @@
-"""The waveform optimiser: the optimum's speed by an independent method, the coil limit on a finer
-grid, the leading-order limits (RMS: one harmonic; peak: the quadratic form's optimum), bad input."""
+"""The waveform optimiser: the optimum's speed by an independent method, the coil limit on a
+finer grid, the leading-order limits (RMS: one harmonic; peak: the quadratic form's optimum), bad
+input."""
 
 from __future__ import annotations
 
@@ -159,3 +160,32 @@ def test_bad_input_swimmer():
         optimal_waveform(alpha=5.0)
     with pytest.raises(ParameterError, match="alpha"):
         optimal_waveform(alpha=5.0, beta=0.0, device="example")
+
+
+def test_three_link_chain_in_a_fourier_field():
+    # the generic N-link path of the periodic solver in a waveform, against time-marching
+    from magswim import FourierField, Swimmer, periodic_orbit
+
+    swimmer = Swimmer.chain(3, magnetization=[0.0, 0.5, 1.0], stiffness=[0.4, 0.3], c_t=0.75)
+    field = FourierField(1.0, 1.5, by_sin=[0.3, 0.0, 0.08], bx_cos=[0.0, 0.05])
+    model = ChainModel(swimmer, field)
+    orbit = periodic_orbit(model)
+    assert orbit.status.ok
+    # two independent methods; marching settled to 1e-9 relative
+    assert float(orbit.X) == pytest.approx(march_gait(model, rtol_X=1e-9).X, rel=1e-7)
+
+
+@pytest.mark.slow
+def test_three_link_device_optimum_is_reproduced_by_marching():
+    from device_texts import THREE_LINK
+    from magswim.parameters.device import parse_device
+
+    device = parse_device(THREE_LINK, "three.toml")
+    opt = optimal_waveform(device=device, eps_max=0.4, harmonics=3)
+    assert opt.gain >= 1.0 and opt.floquet_max < 1
+    assert math.isnan(opt.alpha)  # three links: no (alpha, beta)
+    model = ChainModel(device.swimmer(), opt.field(device.field.b_x))
+    gait = march_gait(model, rtol_X=1e-9, atol_X=1e-18)
+    v_norm = gait.V * opt.t_m / (opt.eps_max**2 * opt.length)
+    assert v_norm == pytest.approx(opt.V_norm, rel=1e-6)
+    assert np.max(np.abs(_dense_by(opt))) <= 0.4 * (1 + 1e-12)
