@@ -174,6 +174,10 @@ def test_shell_block_runs(block: Block, tmp_path: Path) -> None:
 SLOW_BLOCKS = {
     "README.md": ["magswim reproduce --out paper"],  # the whole paper: minutes
     "docs/user-guide.md": ["magswim reproduce --quick --out quick-report"],  # 11 s
+    # two waveform optimisations with 7 and 5 harmonics (a device): about a minute
+    "docs/waveforms.md": [
+        "magswim waveform --alpha 5 --beta 0 --eps-max 0.4 --harmonics 7 --json --out case-I"
+    ],
 }
 
 
