@@ -75,6 +75,8 @@ def test_device_with_physical_limits(capsys):
         (["--constraint", "energy"], "constraint"),
         (["--max-field", "1.3"], "max-field"),  # with --eps-max: two limits
         (["--max-frequency", "fast"], "max-frequency"),
+        (["--vary-bx", "--max-field", "0.9"], "max-field"),  # |B| <= 0.9 b_x: below the mean
+        (["--out", "/proc/no/such/dir"], "No such file"),  # refused before the optimisation
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, flag):

@@ -141,6 +141,25 @@ def test_three_link_generic_path_matches_finite_differences():
     assert abs(sens.dX["omega"] - fd) <= 1e-6 * abs(fd)
 
 
+def test_physical_two_link_parameters_match_finite_differences():
+    # the example device in SI units: X ~ 1e-7 m, k ~ 1e-17 N m, h ~ 1e-14 A m^2
+    from magswim.parameters.field import OscillatingField
+
+    base = dict(k=1.875e-17, h1=2e-15, h2=1e-14)
+
+    def model(**kw):
+        p = base | kw
+        sw = Swimmer.two_link(l=1e-5, k=p["k"], h1=p["h1"], h2=p["h2"], c_t=1.5e-3)
+        return ChainModel(sw, OscillatingField(5e-3, 0.8, 2 * np.pi * 14.0))
+
+    sens = orbit_sensitivity(model())
+    for name, v in base.items():
+        h = H_REL * v  # relative steps: the values are far from 1 in SI units
+        fd = (float(periodic_orbit(model(**{name: v + h})).X)
+              - float(periodic_orbit(model(**{name: v - h})).X)) / (2 * h)  # fmt: skip
+        assert abs(float(sens.dX[name]) - fd) <= 1e-6 * abs(fd), name
+
+
 def test_bad_input():
     with pytest.raises(ParameterError, match="harmonics"):
         orbit_sensitivity(ChainModel.dimensionless(**PAPER), harmonics=0)

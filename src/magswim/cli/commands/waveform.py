@@ -130,6 +130,8 @@ def run(args: argparse.Namespace) -> int:
         b = _field_value(args.max_field, "--max-field", device)
         if args.vary_bx:
             max_field = b
+            if not b > 1.0:
+                raise ParameterError("--max-field", args.max_field, "> b_x (the limit on |B|)")
         elif eps_max is not None:
             raise ParameterError("--max-field", args.max_field, "not with --eps-max (one limit)")
         else:
@@ -151,6 +153,7 @@ def run(args: argparse.Namespace) -> int:
         from magswim import _validation as check
 
         out_dir = check.output_path("--out", args.out, directory=True)
+        out_dir.mkdir(parents=True, exist_ok=True)  # fail before the optimisation, not after
     opt = optimal_waveform(
         alpha=args.alpha,
         beta=args.beta,

@@ -26,9 +26,10 @@ orbit's ``K`` (to rounding and the solver's Newton tolerance).
   ``df/dc = b_x F_y(a_j) sin(n s_j)`` for ``c = by_sin_n`` and likewise for the others;
 * ``omega``: the field is a function of the phase ``s`` only, so ``dR/domega = D a``;
 * ``eps``: it scales the oscillating part of the field (``by_sin_1`` for the paper's field);
-* ``alpha`` and ``beta`` (two-link models from :meth:`ChainModel.dimensionless`, where ``k =
-  alpha/16`` and ``h1 = beta``): ``f`` is affine in ``k`` and in ``h1`` at fixed ``a`` (the
-  generalised forces are linear in them and the resistance does not depend on them).
+* the joint stiffness ``k`` and the magnetic moments ``h1, h2`` of a two-link swimmer (physical
+  or dimensionless), and ``alpha``, ``beta`` for models from :meth:`ChainModel.dimensionless`
+  (``k = alpha/16``, ``h1 = beta``): ``f`` is affine in each of ``k, h1, h2`` at fixed ``a``
+  (the generalised forces are linear in them and the resistance does not depend on them).
 
 The Jacobians ``df/da`` and ``dG_x/da`` are taken by complex-step differentiation for the
 closed-form two-link dynamics (exact to rounding), by central differences otherwise.
@@ -68,9 +69,10 @@ class Sensitivity:
     dX, dV
         Gradients by parameter name: ``"omega"`` [length time], ``"eps"``, the waveform
         coefficients of :data:`COEFFICIENTS` (per unit of ``b_x``; the harmonics have a trailing
-        axis ``n = 1..harmonics``) and, for two-link models from
-        :meth:`ChainModel.dimensionless`, ``"alpha"`` and ``"beta"``. NaN where the orbit did not
-        converge.
+        axis ``n = 1..harmonics``); for two-link models ``"k"`` (joint stiffness), ``"h1"``,
+        ``"h2"`` (magnetic moments) in the model's units, and for models from
+        :meth:`ChainModel.dimensionless` also ``"alpha"`` and ``"beta"``. NaN where the orbit did
+        not converge.
     harmonics
         Number of field harmonics ``H`` the coefficient gradients cover.
     """
@@ -218,7 +220,8 @@ def orbit_sensitivity(
         raise ParameterError("harmonics", harmonics, "an integer >= 1")
     two_link = isinstance(dyn, TwoLinkShapeDynamics)
     dimless = two_link and getattr(model, "dimensionless_parameters", None) is not None
-    names = ["omega", "bx_mean", "by_mean"] + (["alpha", "beta"] if dimless else [])
+    names = ["omega", "bx_mean", "by_mean"] + (["k", "h1", "h2"] if two_link else [])
+    names += ["alpha", "beta"] if dimless else []
     dX = {k: np.full(P, np.nan) for k in names}
     for k in ("bx_cos", "bx_sin", "by_cos", "by_sin"):
         dX[k] = np.full((P, H), np.nan)
@@ -279,13 +282,14 @@ def orbit_sensitivity(
                     dX[key][pts] = vals[0]
                 else:
                     dX[key][pts] = np.stack(vals, axis=-1)
-        if dimless:
-            f_k1 = _param_rates(sub, s, a, "k", 1.0)
-            f_k0 = _param_rates(sub, s, a, "k", 0.0)
-            dX["alpha"][pts] = total((f_k1 - f_k0) / 16.0)
-            f_h1 = _param_rates(sub, s, a, "h1", 1.0)
-            f_h0 = _param_rates(sub, s, a, "h1", 0.0)
-            dX["beta"][pts] = total(f_h1 - f_h0)
+        if two_link:
+            # f is affine in each of k, h1, h2 at fixed a: df/dp = f(p = 1) - f(p = 0)
+            for name in ("k", "h1", "h2"):
+                d_f = _param_rates(sub, s, a, name, 1.0) - _param_rates(sub, s, a, name, 0.0)
+                dX[name][pts] = total(d_f)
+        if dimless:  # k = alpha/16, h1 = beta (h2 = 1)
+            dX["alpha"][pts] = dX["k"][pts] / 16.0
+            dX["beta"][pts] = dX["h1"][pts]
     # eps scales the oscillating part of the field: dX/deps = sum_c (c/eps) dX/dc
     harm = ("bx_cos", "bx_sin", "by_cos", "by_sin")
     eps = np.sqrt(sum(np.sum(np.square(coef[k]), axis=-1) for k in harm))
