@@ -20,6 +20,7 @@ nav:
   - Units and device files: units.md
   - Fitting and design: fitting.md
   - Explorer and notebooks: explorer.md
+  - Optimal waveforms: waveforms.md
   - The model: model.md
   - Theory: theory.md
   - Sweeps: sweeps.md
