@@ -1,34 +1,44 @@
-"""Where the chunks of a sweep run: the worker function, and local processes or a Dask cluster."""
+"""Where the chunks of a sweep run: the worker function, local processes or a Dask cluster, and
+the watch that notices a cluster that lost its workers or its scheduler."""
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import os
+import signal
 import sys
+import threading
+import time
 from collections.abc import Mapping
 
 import numpy as np
 
 from magswim import _validation as check
-from magswim.errors import ParameterError
+from magswim.errors import MagswimError, ParameterError
 from magswim.model.chain import ChainModel
 from magswim.solvers.periodic import periodic_orbit
 
+#: Status code of a point the solver raised an error for on its own (e.g. a value outside the
+#: numerical range, ``omega = 1e-320``): no orbit is computed; the rest of its chunk is kept.
+#: Negative so that it can never collide with a :class:`~magswim.errors.SolverStatus` code.
+POINT_ERROR = -1
+POINT_ERROR_LABEL = "point_error"
+POINT_ERROR_MESSAGE = "the solver raised an error for this point alone (e.g. a value outside "
+POINT_ERROR_MESSAGE += "its numerical range): no orbit computed"
 
-def solve_points(
-    alpha: np.ndarray,
-    beta: np.ndarray,
-    eps: np.ndarray,
-    omega: np.ndarray,
-    drag_ratio: np.ndarray,
-    options: Mapping[str, object] | None = None,
-) -> dict[str, np.ndarray]:
-    """Solve a flat batch of dimensionless points (what one worker does with one chunk).
+#: Seconds to wait for a Dask scheduler to answer (a port where something else listens, e.g. a
+#: web server, accepts the connection but never completes the handshake).
+CONNECT_TIMEOUT_S = 15.0
+#: Default seconds a Dask cluster may have no worker, or an unreachable scheduler, before the
+#: sweep stops with :class:`ClusterLostError` (``cluster_timeout=``, ``--cluster-timeout``).
+CLUSTER_TIMEOUT_S = 60.0
 
-    Returns arrays ``X`` [l], ``V`` [l/t_m], ``status`` (int codes), ``n_harmonics`` and
-    ``floquet_max`` (largest Floquet multiplier modulus), each of the batch's length.
-    """
-    options = dict(options or {})
+
+class ClusterLostError(MagswimError):
+    """The Dask cluster lost all its workers or its scheduler for longer than the timeout."""
+
+
+def _solve_batch(alpha, beta, eps, omega, drag_ratio, options) -> dict[str, np.ndarray]:  # noqa: ANN001
     n = np.size(alpha)
     out = {
         "X": np.full(n, np.nan),
@@ -37,7 +47,6 @@ def solve_points(
         "n_harmonics": np.zeros(n, dtype=np.int16),
         "floquet_max": np.full(n, np.nan),
     }
-    drag_ratio = np.asarray(drag_ratio, dtype=float)
     for dr in np.unique(drag_ratio):
         sel = np.flatnonzero(drag_ratio == dr)
         model = ChainModel.dimensionless(
@@ -53,41 +62,81 @@ def solve_points(
     return out
 
 
-def make_executor(executor, scheduler, client, n_workers):  # noqa: ANN001, ANN201
-    """The executor to use and whether to shut it down at the end."""
-    given = [x is not None for x in (executor, scheduler, client)]
-    if sum(given) > 1:
-        raise ParameterError(
-            "executor/scheduler/client", "several", "at most one of executor, scheduler, client"
-        )
-    if executor is not None:
-        if not isinstance(executor, cf.Executor):
-            raise ParameterError("executor", executor, "a concurrent.futures.Executor")
-        return executor, None
-    if client is not None or scheduler is not None:
-        import distributed
+def solve_points(
+    alpha: np.ndarray,
+    beta: np.ndarray,
+    eps: np.ndarray,
+    omega: np.ndarray,
+    drag_ratio: np.ndarray,
+    options: Mapping[str, object] | None = None,
+) -> dict[str, np.ndarray]:
+    """Solve a flat batch of dimensionless points (what one worker does with one chunk).
 
-        if client is None:
-            if not isinstance(scheduler, str) or not scheduler:
-                raise ParameterError("scheduler", scheduler, "a scheduler address 'host:port'")
-            client = _connect(distributed, scheduler)
-            return client.get_executor(pure=False), client
-        if not isinstance(client, distributed.Client):
-            raise ParameterError("client", client, "a distributed.Client")
-        return client.get_executor(pure=False), None
-    workers = n_workers if n_workers is not None else min(os.cpu_count() or 1, 8)
-    workers = check.integer("n_workers", workers, minimum=1)
-    if workers == 1:
-        return None, None  # run in this process
-    pool = cf.ProcessPoolExecutor(max_workers=int(workers), initializer=_die_with_parent)
-    return pool, "shutdown"
+    Returns arrays ``X`` [l], ``V`` [l/t_m], ``status`` (int codes), ``n_harmonics`` and
+    ``floquet_max`` (largest Floquet multiplier modulus), each of the batch's length. When the
+    batched solve raises (one point it cannot take spoils the batch), the batch is split in
+    halves and each solved again, down to single points: a point that raises on its own gets
+    status :data:`POINT_ERROR` (NaN values) and every other point its own result.
+    """
+    options = dict(options or {})
+    args = [np.asarray(a, dtype=float).ravel() for a in (alpha, beta, eps, omega, drag_ratio)]
+    try:
+        return _solve_batch(*args, options)
+    except Exception:  # noqa: BLE001 - any error of the batch: split and retry
+        n = args[0].size
+        if n == 1:
+            return {
+                "X": np.full(1, np.nan),
+                "V": np.full(1, np.nan),
+                "status": np.full(1, POINT_ERROR, dtype=np.int8),
+                "n_harmonics": np.zeros(1, dtype=np.int16),
+                "floquet_max": np.full(1, np.nan),
+            }
+        half = n // 2
+        lo = solve_points(*(a[:half] for a in args), options)
+        hi = solve_points(*(a[half:] for a in args), options)
+        return {k: np.concatenate([lo[k], hi[k]]) for k in lo}
 
 
-def _die_with_parent() -> None:  # pragma: no cover - runs in the worker processes
-    """Ask Linux to kill this worker when the sweep process dies (e.g. on SIGKILL)."""
+def solve_chunk(grid, k: int, options: Mapping[str, object]) -> dict[str, np.ndarray]:  # noqa: ANN001
+    """Worker task: solve chunk ``k`` of ``grid`` and return every stored variable of it (the
+    points are computed from the grid here, so a task carries only the chunk's number)."""
+    from magswim.sweeps.storage import chunk_values
+
+    chunk = grid.chunk(k)
+    dimless = grid.points(chunk.start, chunk.stop)
+    keys = ("alpha", "beta", "eps", "omega", "drag_ratio")
+    res = solve_points(*(dimless[key] for key in keys), options)
+    return chunk_values(grid, chunk, dimless, res)
+
+
+def cpu_count() -> int:
+    """CPUs this process may run on (the affinity mask where the platform has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def local_workers(n_workers: int | None) -> tuple[int, str | None]:
+    """Local worker processes to start and a note when ``n_workers`` was capped at the CPUs."""
+    cpus = cpu_count()
+    if n_workers is None:
+        return min(cpus, 8), None
+    n = int(check.integer("n_workers", n_workers, minimum=1))
+    if n > cpus:
+        return cpus, f"{n} workers capped at {cpus} (the CPUs this process may use)"
+    return n, None
+
+
+def _worker_init() -> None:  # pragma: no cover - runs in the worker processes
+    """A local worker ignores SIGINT/SIGTERM (the sweep process stops it: no traceback from a
+    worker on Ctrl-C to the process group) and dies with the sweep process (e.g. SIGKILL)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
     if sys.platform.startswith("linux"):
         import ctypes
-        import signal
 
         try:
             ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
@@ -95,15 +144,46 @@ def _die_with_parent() -> None:  # pragma: no cover - runs in the worker process
             pass
 
 
-#: Seconds to wait for a Dask scheduler to answer (a port where something else listens, e.g. a
-#: web server, accepts the connection but never completes the handshake).
-CONNECT_TIMEOUT_S = 15.0
+def _noop() -> None:  # pragma: no cover - runs in the worker processes
+    return None
 
 
-def _connect(distributed, scheduler: str):  # noqa: ANN001, ANN202
-    """``distributed.Client(scheduler)``, bounded in time by ``CONNECT_TIMEOUT_S``."""
-    import threading
+def start_pool(n_workers: int) -> cf.ProcessPoolExecutor:
+    """A started pool of ``n_workers`` local processes. SIGINT and SIGTERM are blocked in this
+    thread while the processes fork, so no worker can see one before it ignores them."""
+    sigs = {signal.SIGINT, signal.SIGTERM}
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs) if main else None
+    try:
+        pool = cf.ProcessPoolExecutor(max_workers=n_workers, initializer=_worker_init)
+        pool.submit(_noop).result()  # with fork, the first submit starts every process
+    finally:
+        if old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    return pool
 
+
+def stop_pool(pool: cf.ProcessPoolExecutor, *, kill: bool) -> None:
+    """Shut a local pool down; with ``kill``, end the worker processes at once (their chunks
+    are lost, not waited for: an interrupted sweep must not hang on a long chunk)."""
+    if kill:
+        procs = list(getattr(pool, "_processes", {}).values())
+        for p in procs:
+            if p.is_alive():
+                p.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            p.join(timeout=5)
+    else:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def connect(scheduler: str):  # noqa: ANN201
+    """``distributed.Client(scheduler)``, bounded in time by :data:`CONNECT_TIMEOUT_S`."""
+    import distributed
+
+    if not isinstance(scheduler, str) or not scheduler:
+        raise ParameterError("scheduler", scheduler, "a scheduler address 'host:port'")
     box: dict[str, object] = {}
 
     def target() -> None:
@@ -119,3 +199,62 @@ def _connect(distributed, scheduler: str):  # noqa: ANN001, ANN202
         return box["client"]
     why = str(box.get("error") or f"no answer within {CONNECT_TIMEOUT_S:g} s")
     raise ParameterError("scheduler", scheduler, "the address of a running Dask scheduler", why)
+
+
+def close_client(client) -> None:  # noqa: ANN001
+    """Close a Dask client without waiting more than a few seconds (its scheduler may be
+    gone)."""
+    th = threading.Thread(target=lambda: _quiet(client.close, timeout=3), daemon=True)
+    th.start()
+    th.join(5)
+
+
+def _quiet(fn, *args, **kwargs) -> None:  # noqa: ANN001
+    try:
+        fn(*args, **kwargs)
+    except Exception:  # noqa: BLE001 - closing a broken connection
+        pass
+
+
+class ClusterWatch:
+    """Notices a Dask cluster with no worker, or whose scheduler cannot be reached, for more
+    than ``timeout`` seconds: :meth:`check` (called often) then raises
+    :class:`ClusterLostError`. The scheduler is asked at most once a second."""
+
+    def __init__(self, client, timeout: float = CLUSTER_TIMEOUT_S) -> None:  # noqa: ANN001
+        self.client = client
+        self.timeout = float(check.positive("cluster_timeout", timeout))
+        self.bad_since: float | None = None
+        self.why = ""
+        self._last = 0.0
+
+    def _state(self) -> str | None:
+        """``None`` when healthy, else what is wrong."""
+        if self.client.status in ("closing", "closed", "failed"):
+            return "its scheduler is gone"
+        try:
+            info = self.client.sync(
+                self.client.scheduler.identity, n_workers=-1, callback_timeout=2
+            )
+        except Exception:  # noqa: BLE001 - any failure to ask is an unreachable scheduler
+            return "its scheduler cannot be reached"
+        if not info.get("workers"):
+            return "it has no worker"
+        return None
+
+    def check(self) -> None:
+        now = time.monotonic()
+        if now - self._last < 1.0:
+            return
+        self._last = now
+        why = self._state()
+        if why is None:
+            self.bad_since = None
+            return
+        if self.bad_since is None:
+            self.bad_since, self.why = now, why
+        elif now - self.bad_since >= self.timeout:
+            raise ClusterLostError(
+                f"the Dask cluster stopped answering: {self.why} "
+                f"(for {self.timeout:g} s, the cluster timeout)"
+            )

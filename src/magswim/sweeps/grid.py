@@ -1,10 +1,18 @@
-"""The grid of a sweep: its axes (dimensionless or SI), validation, and the flat points."""
+"""The grid of a sweep, described lazily: its axes (dimensionless or SI), its chunks, and the
+dimensionless inputs of any range of points computed from their flat index.
+
+Nothing of the size of the grid is ever built: a :class:`Grid` holds only its axes (the sum of
+the axis lengths in memory, not their product), and :meth:`Grid.points` turns a range of flat
+indices (C order over the axes, ``omega`` fastest) into the inputs of those points.
+"""
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -32,35 +40,139 @@ AXIS_ATTRS = {
 }
 PHYS_OMEGA = ("rad/s", "field angular frequency")
 
+_POSITIVE = frozenset({"omega", "drag_ratio", "length", "c_t", "b_x"})
 
-def _axis_values(name: str, value: object, *, positive: bool = False) -> np.ndarray:
+
+def axis_values(name: str, value: object) -> np.ndarray:
+    """Validated values of one grid axis: finite, non-empty, 1-D and strictly increasing (and
+    ``> 0`` for ``omega``, ``drag_ratio``, ``length``, ``c_t``, ``b_x``; ``>= 0`` for ``eps``)."""
     arr = np.atleast_1d(check.finite_array(name, value))
     if arr.ndim != 1 or arr.size == 0:
         raise ParameterError(name, value, "a number or a non-empty 1-D sequence of numbers")
-    if positive and np.any(arr <= 0):
+    arr = arr.astype(float)
+    if name in _POSITIVE and np.any(arr <= 0):
         raise ParameterError(name, value, "all > 0")
-    return arr.astype(float)
+    if name == "eps" and np.any(arr < 0):
+        raise ParameterError(name, value, "all >= 0")
+    if arr.size > 1 and not np.all(np.diff(arr) > 0):
+        raise ParameterError(name, _short(arr), "strictly increasing values (a grid axis)")
+    return arr
 
 
-def grid_points(
-    mode: str, values: Mapping[str, object]
-) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """Coordinates of the grid and the flat dimensionless inputs of every point."""
-    axes = DIMENSIONLESS_AXES if mode == "dimensionless" else PHYSICAL_AXES
-    positive = {"omega", "drag_ratio", "length", "c_t", "b_x"}
-    coords = {a: _axis_values(a, values[a], positive=a in positive) for a in axes if a in values}
-    for a in axes:
-        if a not in coords:
-            raise ParameterError(a, None, "given (a number or a sequence)")
-    if np.any(coords["eps"] < 0):
-        raise ParameterError("eps", values["eps"], "all >= 0")
-    mesh = np.meshgrid(*[coords[a] for a in axes], indexing="ij")
-    flat = {a: m.ravel() for a, m in zip(axes, mesh, strict=True)}
-    if mode == "dimensionless":
-        dimless = {k: flat[k] for k in ("alpha", "beta", "eps", "omega", "drag_ratio")}
-    else:
-        if np.any(coords["h2"] <= 0):
+def _short(arr: np.ndarray) -> str:
+    head = ", ".join(f"{x:g}" for x in arr[:4])
+    return f"[{head}{', ...' if arr.size > 4 else ''}]"
+
+
+def chunk_shape(shape: tuple[int, ...], chunk_size: int) -> tuple[int, ...]:
+    """The shape of a chunk of at most ``chunk_size`` points that is also a contiguous range of
+    flat indices: ``(1, ..., 1, k, n_{j+1}, ..., n_last)``, with ``j`` the first axis whose
+    trailing product fits (each chunk of the grid is then one rectangular region of the store,
+    and the chunks in order tile the flat index range)."""
+    d = len(shape)
+    inner = 1
+    for j in range(d - 1, -1, -1):
+        if inner * shape[j] > chunk_size:
+            k = max(1, chunk_size // inner)
+            return (1,) * j + (min(k, shape[j]),) + tuple(shape[j + 1 :])
+        inner *= shape[j]
+    return tuple(shape)  # the whole grid fits in one chunk
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """One chunk: its number, its flat index range ``[start, stop)`` and its region (slices)."""
+
+    index: int
+    start: int
+    stop: int
+    region: tuple[slice, ...]
+
+    @property
+    def size(self) -> int:
+        return self.stop - self.start
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(s.stop - s.start for s in self.region)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A sweep's grid, lazily: the axes and the chunk layout; points on demand.
+
+    Parameters
+    ----------
+    mode
+        ``"dimensionless"`` (axes :data:`DIMENSIONLESS_AXES`) or ``"physical"``
+        (:data:`PHYSICAL_AXES`, SI units, omega in rad/s).
+    coords
+        The values of every axis (validated by :func:`axis_values`).
+    chunk_size
+        The most points in one chunk (one batched solve, one region of the store).
+    """
+
+    mode: str
+    coords: Mapping[str, np.ndarray]
+    chunk_size: int = 1000
+    chunks_shape: tuple[int, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "chunks_shape", chunk_shape(self.shape, self.chunk_size))
+
+    @classmethod
+    def build(cls, mode: str, values: Mapping[str, object], chunk_size: int = 1000) -> Grid:
+        """Validate the axis values of ``mode`` and make the grid."""
+        axes = DIMENSIONLESS_AXES if mode == "dimensionless" else PHYSICAL_AXES
+        for a in axes:
+            if a not in values or values[a] is None:
+                raise ParameterError(a, None, "given (a number or a sequence)")
+        coords = {a: axis_values(a, values[a]) for a in axes}
+        if mode == "physical" and np.any(coords["h2"] <= 0):
             raise ParameterError("h2", values["h2"], "all > 0 (t_m = 4 c_t l^3/(3 b_x h2) > 0)")
+        chunk_size = check.integer("chunk_size", chunk_size, minimum=1)
+        return cls(mode, coords, int(chunk_size))
+
+    @property
+    def axes(self) -> tuple[str, ...]:
+        return tuple(self.coords)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(int(v.size) for v in self.coords.values())
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.shape)
+
+    @property
+    def _chunk_grid(self) -> tuple[int, ...]:
+        return tuple(-(-n // c) for n, c in zip(self.shape, self.chunks_shape, strict=True))
+
+    @property
+    def n_chunks(self) -> int:
+        return math.prod(self._chunk_grid)
+
+    def chunk(self, k: int) -> Chunk:
+        """Chunk number ``k`` (``0 <= k < n_chunks``, in increasing flat-index order)."""
+        if not 0 <= k < self.n_chunks:
+            raise ParameterError("chunk", k, f"in [0, {self.n_chunks})")
+        pos = np.unravel_index(k, self._chunk_grid)
+        region = tuple(
+            slice(int(p) * c, min((int(p) + 1) * c, n))
+            for p, c, n in zip(pos, self.chunks_shape, self.shape, strict=True)
+        )
+        start = int(np.ravel_multi_index(tuple(s.start for s in region), self.shape))
+        size = math.prod(s.stop - s.start for s in region)
+        return Chunk(int(k), start, start + size, region)
+
+    def points(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Dimensionless inputs ``alpha, beta, eps, omega, drag_ratio`` of the flat points
+        ``[start, stop)`` (and ``t_m`` [s], ``length`` [m] for a physical grid)."""
+        idx = np.unravel_index(np.arange(start, stop), self.shape)
+        flat = {a: self.coords[a][i] for a, i in zip(self.axes, idx, strict=True)}
+        if self.mode == "dimensionless":
+            return {k: flat[k] for k in ("alpha", "beta", "eps", "omega", "drag_ratio")}
         groups = units.to_dimensionless(
             length=flat["length"],
             c_t=flat["c_t"],
@@ -70,16 +182,15 @@ def grid_points(
             b_x=flat["b_x"],
             omega=flat["omega"],
         )
-        dimless = {
-            "alpha": groups["alpha"],
-            "beta": groups["beta"],
+        return {
+            "alpha": np.asarray(groups["alpha"], dtype=float),
+            "beta": np.asarray(groups["beta"], dtype=float),
             "eps": flat["eps"],
-            "omega": groups["omega"],
+            "omega": np.asarray(groups["omega"], dtype=float),
             "drag_ratio": flat["drag_ratio"],
-            "t_m": groups["t_m"],
+            "t_m": np.asarray(groups["t_m"], dtype=float),
             "length": flat["length"],
         }
-    return coords, dimless
 
 
 def sweep_id(
@@ -88,7 +199,10 @@ def sweep_id(
     """A hash of the grid, the solver options and the file version: identifies a sweep."""
     payload = {
         "mode": mode,
-        "coords": {k: [float(x).hex() for x in v] for k, v in coords.items()},
+        "coords": {
+            k: hashlib.sha256(np.ascontiguousarray(v, dtype="<f8").tobytes()).hexdigest()
+            for k, v in coords.items()
+        },
         "options": {k: repr(v) for k, v in sorted(options.items())},
         "version": version,
     }

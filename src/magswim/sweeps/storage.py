@@ -1,10 +1,11 @@
-"""Storage of a sweep: the labelled :class:`xarray.Dataset`, NetCDF files written atomically,
-reading a file back to resume, and a status summary."""
+"""What a sweep stores: its variables (units, descriptions, dtypes), the values of one chunk,
+the chunk checksum, an in-memory result, reading a sweep back (:func:`open_sweep`, a Zarr store
+or a NetCDF file) and a status summary."""
 
 from __future__ import annotations
 
+import hashlib
 import json
-import os
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -13,10 +14,11 @@ import xarray as xr
 
 from magswim import theory
 from magswim.errors import ParameterError, SolverStatus
-from magswim.sweeps.grid import AXIS_ATTRS, PHYS_OMEGA
+from magswim.sweeps.executors import POINT_ERROR, POINT_ERROR_LABEL, POINT_ERROR_MESSAGE
+from magswim.sweeps.grid import AXIS_ATTRS, PHYS_OMEGA, Chunk, Grid
 
-#: Format version of the sweep file.
-FILE_VERSION = 1
+#: Format version of sweep stores and files (2: Zarr store with chunk checksums; NetCDF export).
+FILE_VERSION = 2
 
 
 def _units(units: str) -> dict[str, str]:
@@ -28,13 +30,83 @@ def _units(units: str) -> dict[str, str]:
     return {"units": units}
 
 
-def _status_attrs() -> dict[str, object]:
+def status_attrs() -> dict[str, object]:
+    """Attributes of the ``status`` variable: every code, its name and its message."""
+    codes = [s.code for s in SolverStatus] + [POINT_ERROR]
+    labels = [s.label for s in SolverStatus] + [POINT_ERROR_LABEL]
+    messages = [s.message for s in SolverStatus] + [POINT_ERROR_MESSAGE]
     return {
-        "flag_values": np.array([s.code for s in SolverStatus], dtype=np.int8),
-        "flag_meanings": " ".join(s.label for s in SolverStatus),
-        "flag_messages": " | ".join(f"{s.code}: {s.message}" for s in SolverStatus),
+        "flag_values": codes,
+        "flag_meanings": " ".join(labels),
+        "flag_messages": " | ".join(f"{c}: {m}" for c, m in zip(codes, messages, strict=True)),
         "description": "periodic solver status (0 = success; otherwise X, V are NaN, see message)",
     }
+
+
+def axis_attrs(mode: str, axis: str) -> dict[str, str]:
+    units, desc = PHYS_OMEGA if (axis == "omega" and mode == "physical") else AXIS_ATTRS[axis]
+    return _units(units) | {"long_name": desc}
+
+
+def variable_specs(mode: str) -> dict[str, tuple[np.dtype, object, dict[str, object]]]:
+    """Every stored variable: ``name -> (dtype, fill value, attributes)``, in the order they are
+    written (``done`` last: a point is marked done only once its values are on disk)."""
+    lo = "leading order in eps (eq. 8, magswim.theory.leading_order)"
+    f8, i8, i16 = np.dtype("f8"), np.dtype("i1"), np.dtype("i2")
+    floats = {
+        "X": ("l", "net displacement per cycle (exact, periodic solver)"),
+        "V": ("l/t_m", "mean speed omega X/(2 pi) (exact, periodic solver)"),
+        "X_norm": ("1", "X/(eps^2 l) (exact)"),
+        "V_norm": ("1", "V/(eps^2 l/t_m) (exact)"),
+        "X_leading": ("l", f"X at {lo}"),
+        "V_leading": ("l/t_m", f"V at {lo}"),
+        "X_norm_leading": ("1", f"X/(eps^2 l) at {lo}"),
+        "V_norm_leading": ("1", f"V/(eps^2 l/t_m) at {lo}"),
+        "floquet_max": ("1", "largest Floquet multiplier modulus of the orbit"),
+    }
+    specs: dict[str, tuple[np.dtype, object, dict[str, object]]] = {
+        name: (f8, np.nan, _units(u) | {"long_name": d}) for name, (u, d) in floats.items()
+    }
+    if mode == "physical":
+        specs["alpha"] = (f8, np.nan, {"units": "1", "long_name": "alpha"})
+        specs["beta"] = (f8, np.nan, {"units": "1", "long_name": "beta"})
+        specs["omega_tm"] = (f8, np.nan, {"units": "1", "long_name": "omega t_m"})
+        specs["t_m"] = (f8, np.nan, {"units": "s", "long_name": "visco-magnetic time"})
+        specs["X_physical"] = (f8, np.nan, {"units": "m", "long_name": "X in metres"})
+        specs["V_physical"] = (f8, np.nan, {"units": "m/s", "long_name": "V in m/s"})
+    specs["stable_eq5"] = (
+        i8,
+        0,
+        {"units": "1", "long_name": "straight state stable by eq. (5) (1 yes, 0 no)"},
+    )
+    specs["status"] = (i8, 0, status_attrs())
+    specs["n_harmonics"] = (
+        i16,
+        0,
+        {"units": "1", "long_name": "harmonics used by the periodic solver (adaptive)"},
+    )
+    specs["done"] = (i8, 0, {"units": "1", "long_name": "1 where the point has been computed"})
+    return specs
+
+
+def bytes_per_point(mode: str) -> int:
+    """Uncompressed bytes one point takes in the store (every variable)."""
+    return sum(dt.itemsize for dt, _, _ in variable_specs(mode).values())
+
+
+def dataset_attrs(grid: Grid, sweep_id: str, options: Mapping[str, object]) -> dict[str, object]:
+    return dict(
+        title="magswim parameter sweep (exact periodic gait)",
+        magswim_sweep_version=FILE_VERSION,
+        sweep_id=sweep_id,
+        mode=grid.mode,
+        axes=" ".join(grid.axes),
+        chunk_size=int(grid.chunk_size),
+        solver="magswim.solvers.periodic.periodic_orbit (harmonic balance + Newton)",
+        solver_options=json.dumps({k: repr(v) for k, v in sorted(options.items())}),
+        leading_order="magswim.theory.leading_order",
+        units_note="dimensionless units l = 1, t_m = 1 unless stated",
+    )
 
 
 def _leading_order(alpha: np.ndarray, beta: np.ndarray, omega: np.ndarray):
@@ -50,139 +122,132 @@ def _leading_order(alpha: np.ndarray, beta: np.ndarray, omega: np.ndarray):
     return xn, vn, st
 
 
-def empty_dataset(
-    mode: str,
-    coords: Mapping[str, np.ndarray],
-    dimless: Mapping[str, np.ndarray],
-    sweep_id: str,
-    options: Mapping[str, object],
-) -> xr.Dataset:
-    axes = list(coords)
-    shape = tuple(v.size for v in coords.values())
-
-    def grid(a: np.ndarray) -> np.ndarray:
-        return np.asarray(a).reshape(shape)
-
-    ds = xr.Dataset(coords={a: (a, v) for a, v in coords.items()})
-    for a in axes:
-        units, desc = PHYS_OMEGA if (a == "omega" and mode == "physical") else AXIS_ATTRS[a]
-        ds[a].attrs.update(_units(units), long_name=desc)
-    nan = np.full(shape, np.nan)
-    eps = grid(dimless["eps"])
-    xn, vn, stable = _leading_order(
-        grid(dimless["alpha"]), grid(dimless["beta"]), grid(dimless["omega"])
-    )
-    lo = "leading order in eps (eq. 8, magswim.theory.leading_order)"
-    variables = {
-        "X": (nan.copy(), "l", "net displacement per cycle (exact, periodic solver)"),
-        "V": (nan.copy(), "l/t_m", "mean speed omega X/(2 pi) (exact, periodic solver)"),
-        "X_norm": (nan.copy(), "1", "X/(eps^2 l) (exact)"),
-        "V_norm": (nan.copy(), "1", "V/(eps^2 l/t_m) (exact)"),
-        "X_leading": (xn * eps**2, "l", f"X at {lo}"),
-        "V_leading": (vn * eps**2, "l/t_m", f"V at {lo}"),
-        "X_norm_leading": (xn, "1", f"X/(eps^2 l) at {lo}"),
-        "V_norm_leading": (vn, "1", f"V/(eps^2 l/t_m) at {lo}"),
-        "floquet_max": (nan.copy(), "1", "largest Floquet multiplier modulus of the orbit"),
-    }
-    for name, (arr, units, desc) in variables.items():
-        ds[name] = (axes, arr, _units(units) | {"long_name": desc})
-    ds["stable_eq5"] = (
-        axes,
-        stable,
-        {
-            "units": "1",
-            "long_name": "straight state stable by eq. (5) (1 yes, 0 no)",
-        },
-    )
-    ds["status"] = (axes, np.zeros(shape, dtype=np.int8), _status_attrs())
-    ds["n_harmonics"] = (
-        axes,
-        np.zeros(shape, dtype=np.int16),
-        {"units": "1", "long_name": "harmonics used by the periodic solver (adaptive)"},
-    )
-    ds["done"] = (
-        axes,
-        np.zeros(shape, dtype=np.int8),
-        {"units": "1", "long_name": "1 where the point has been computed"},
-    )
-    if mode == "physical":
-        ds["alpha"] = (axes, grid(dimless["alpha"]), {"units": "1", "long_name": "alpha"})
-        ds["beta"] = (axes, grid(dimless["beta"]), {"units": "1", "long_name": "beta"})
-        ds["omega_tm"] = (axes, grid(dimless["omega"]), {"units": "1", "long_name": "omega t_m"})
-        ds["t_m"] = (axes, grid(dimless["t_m"]), {"units": "s", "long_name": "visco-magnetic time"})
-        ds["X_physical"] = (axes, nan.copy(), {"units": "m", "long_name": "X in metres"})
-        ds["V_physical"] = (axes, nan.copy(), {"units": "m/s", "long_name": "V in m/s"})
-    ds.attrs.update(
-        title="magswim parameter sweep (exact periodic gait)",
-        magswim_sweep_version=FILE_VERSION,
-        sweep_id=sweep_id,
-        mode=mode,
-        solver="magswim.solvers.periodic.periodic_orbit (harmonic balance + Newton)",
-        solver_options=json.dumps({k: repr(v) for k, v in sorted(options.items())}),
-        leading_order="magswim.theory.leading_order",
-        units_note="dimensionless units l = 1, t_m = 1 unless stated",
-    )
-    return ds
+def _leading_order_safe(alpha: np.ndarray, beta: np.ndarray, omega: np.ndarray):
+    """:func:`_leading_order`, point by point where the batch is rejected (a point outside the
+    closed forms' range gets NaN and ``stable_eq5 = 0``)."""
+    try:
+        return _leading_order(alpha, beta, omega)
+    except ValueError:
+        n = alpha.size
+        xn, vn, st = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int8)
+        for i in range(n):
+            try:
+                xn[i], vn[i], st[i] = (
+                    float(np.ravel(v)[0]) for v in _leading_order(alpha[i], beta[i], omega[i])
+                )
+            except ValueError:
+                pass
+        return xn, vn, st
 
 
-def fill(ds: xr.Dataset, idx: np.ndarray, res: Mapping[str, np.ndarray], dimless) -> None:
-    shape = ds["done"].shape
-    eps = dimless["eps"][idx]
-    with np.errstate(invalid="ignore", divide="ignore"):
+def chunk_values(
+    grid: Grid, chunk: Chunk, dimless: Mapping[str, np.ndarray], res: Mapping[str, np.ndarray]
+) -> dict[str, np.ndarray]:
+    """Every stored variable of one chunk (arrays of the chunk's region shape, stored dtypes)
+    from its dimensionless inputs ``dimless`` and the solver results ``res``."""
+    eps = np.asarray(dimless["eps"], dtype=float)
+    xn, vn, stable = _leading_order_safe(
+        np.asarray(dimless["alpha"], dtype=float),
+        np.asarray(dimless["beta"], dtype=float),
+        np.asarray(dimless["omega"], dtype=float),
+    )
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        e2 = np.where(eps > 0, eps, 1.0) ** 2
         vals = {
             "X": res["X"],
             "V": res["V"],
-            "X_norm": np.where(eps > 0, res["X"] / np.where(eps > 0, eps, 1.0) ** 2, np.nan),
-            "V_norm": np.where(eps > 0, res["V"] / np.where(eps > 0, eps, 1.0) ** 2, np.nan),
+            "X_norm": np.where(eps > 0, res["X"] / e2, np.nan),
+            "V_norm": np.where(eps > 0, res["V"] / e2, np.nan),
+            "X_leading": xn * eps**2,
+            "V_leading": vn * eps**2,
+            "X_norm_leading": xn,
+            "V_norm_leading": vn,
             "floquet_max": res["floquet_max"],
+            "stable_eq5": stable,
             "status": res["status"],
             "n_harmonics": res["n_harmonics"],
-            "done": np.ones(idx.size, dtype=np.int8),
+            "done": np.ones(chunk.size, dtype=np.int8),
         }
-        if "X_physical" in ds:
-            length = dimless["length"][idx]
-            vals["X_physical"] = res["X"] * length
-            vals["V_physical"] = res["V"] * length / dimless["t_m"][idx]
-    for name, v in vals.items():
-        arr = ds[name].values.reshape(-1)
-        arr[idx] = v
-        ds[name].values = arr.reshape(shape)
+        if grid.mode == "physical":
+            vals["alpha"] = dimless["alpha"]
+            vals["beta"] = dimless["beta"]
+            vals["omega_tm"] = dimless["omega"]
+            vals["t_m"] = dimless["t_m"]
+            vals["X_physical"] = res["X"] * dimless["length"]
+            vals["V_physical"] = res["V"] * dimless["length"] / dimless["t_m"]
+    specs = variable_specs(grid.mode)
+    return {
+        name: np.asarray(vals[name], dtype=dt).reshape(chunk.shape)
+        for name, (dt, _, _) in specs.items()
+    }
 
 
-def write_atomic(ds: xr.Dataset, path: Path) -> None:
-    """Write ``ds`` to ``path`` via a temporary file and :func:`os.replace` (never partial)."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+def checksum(values: Mapping[str, np.ndarray], names: list[str]) -> int:
+    """A 64-bit BLAKE2b checksum of a chunk's values (the ``names`` in order, raw little-endian
+    bytes); never 0 (0 marks a chunk without a checksum)."""
+    h = hashlib.blake2b(digest_size=8)
+    for name in names:
+        a = np.asarray(values[name])
+        h.update(np.ascontiguousarray(a, dtype=a.dtype.newbyteorder("<")).tobytes())
+    return int.from_bytes(h.digest(), "little") or 1
+
+
+class MemoryResult:
+    """The result of a sweep without ``out``: full arrays in memory, filled chunk by chunk."""
+
+    def __init__(self, grid: Grid, sweep_id: str, options: Mapping[str, object]) -> None:
+        self.grid = grid
+        self.specs = variable_specs(grid.mode)
+        self.arrays = {
+            name: np.full(grid.shape, fill, dtype=dt) for name, (dt, fill, _) in self.specs.items()
+        }
+        self.attrs = dataset_attrs(grid, sweep_id, options)
+
+    def write(self, k: int, values: Mapping[str, np.ndarray]) -> None:
+        chunk = self.grid.chunk(k)
+        for name, arr in self.arrays.items():
+            arr[chunk.region] = values[name]
+
+    def dataset(self) -> xr.Dataset:
+        g = self.grid
+        ds = xr.Dataset(coords={a: (a, g.coords[a], axis_attrs(g.mode, a)) for a in g.axes})
+        for name, (_, _, attrs) in self.specs.items():
+            ds[name] = (g.axes, self.arrays[name], dict(attrs))
+        ds.attrs.update(self.attrs)
+        return ds
+
+
+def is_store(path: Path) -> bool:
+    """Whether ``path`` is a directory holding a magswim sweep store (Zarr)."""
+    return path.is_dir() and (path / "zarr.json").is_file()
 
 
 def open_sweep(path: str | Path, *, sweep_id: str | None = None) -> xr.Dataset:
-    """Load a sweep file into memory, checking that it is a magswim sweep (and the expected one).
+    """Open a sweep: a Zarr store (lazily: values are read when used) or a NetCDF file (loaded).
 
     Raises
     ------
     ParameterError
-        When the file cannot be read as NetCDF (corrupt), is not a magswim sweep, or its
-        ``sweep_id`` differs from ``sweep_id`` (a file from another sweep).
+        When the path cannot be read as a sweep (corrupt), is not a magswim sweep, or its
+        ``sweep_id`` differs from ``sweep_id`` (another sweep).
     """
     path = Path(path)
     try:
-        with xr.open_dataset(path, engine="netcdf4") as f:
-            ds = f.load()
+        if path.is_dir():
+            ds = xr.open_zarr(path, consolidated=False, chunks=None, zarr_format=3)
+            order = [v for v in variable_specs(str(ds.attrs.get("mode"))) if v in ds]
+            ds = ds[order]
+        else:
+            with xr.open_dataset(path, engine="netcdf4") as f:
+                ds = f.load()
     except FileNotFoundError:
         raise ParameterError("out", str(path), "an existing sweep file to resume") from None
-    except Exception as exc:  # netCDF4/HDF5 raise OSError, ValueError, RuntimeError...
+    except Exception as exc:  # netCDF4/HDF5/zarr raise OSError, ValueError, RuntimeError...
         raise ParameterError(
-            "out", str(path), "a readable magswim sweep NetCDF file", f"corrupt: {exc}"
+            "out", str(path), "a readable magswim sweep (Zarr store or NetCDF)", f"corrupt: {exc}"
         ) from None
     if ds.attrs.get("magswim_sweep_version") != FILE_VERSION or "done" not in ds:
-        raise ParameterError("out", str(path), "a magswim sweep file (version 1)")
+        raise ParameterError("out", str(path), f"a magswim sweep (version {FILE_VERSION})")
     if sweep_id is not None and ds.attrs.get("sweep_id") != sweep_id:
         raise ParameterError(
             "out",
@@ -190,17 +255,19 @@ def open_sweep(path: str | Path, *, sweep_id: str | None = None) -> xr.Dataset:
             "a file of the same sweep to resume (same grid and solver options)",
             "it holds another sweep; use another --out or drop --resume",
         )
-    for name in ("status", "done", "n_harmonics", "stable_eq5"):
-        ds[name] = ds[name].astype({"n_harmonics": np.int16}.get(name, np.int8))
+    if not path.is_dir():
+        for name in ("status", "done", "n_harmonics", "stable_eq5"):
+            ds[name] = ds[name].astype({"n_harmonics": np.int16}.get(name, np.int8))
     return ds
 
 
 def status_summary(ds: xr.Dataset) -> dict[str, int]:
-    """Number of points per solver status (names of :class:`SolverStatus`)."""
-    codes = ds["status"].values[ds["done"].values == 1]
-    known = {s.code for s in SolverStatus}
-    return {
-        SolverStatus(int(c)).label: int(np.sum(codes == c))
-        for c in np.unique(codes)
-        if int(c) in known
-    }
+    """Number of points per solver status (names of :class:`SolverStatus`, and
+    ``point_error``), over the points done."""
+    counts: dict[int, int] = {}
+    done = ds["done"].values == 1
+    codes, n = np.unique(ds["status"].values[done], return_counts=True)
+    for c, k in zip(codes, n, strict=True):
+        counts[int(c)] = int(k)
+    labels = {s.code: s.label for s in SolverStatus} | {POINT_ERROR: POINT_ERROR_LABEL}
+    return {labels[c]: k for c, k in counts.items() if c in labels}

@@ -1,9 +1,11 @@
-"""``magswim sweep``: exact X and V on a parameter grid, saved as NetCDF."""
+"""``magswim sweep``: exact X and V on a parameter grid, saved chunk by chunk in a Zarr store
+(or a NetCDF file), and ``magswim sweep export STORE OUT.nc``."""
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import numpy as np
 
@@ -11,7 +13,7 @@ from magswim.cli.commands._common import positive_int, print_json
 from magswim.errors import ParameterError
 
 NAME = "sweep"
-HELP = "exact X and V on a grid of alpha, beta, eps, omega (NetCDF, resumable, local or Dask)"
+HELP = "exact X and V on a grid of alpha, beta, eps, omega (Zarr/NetCDF, resumable, local or Dask)"
 DESCRIPTION = """\
 Solve the periodic steady state exactly (harmonic balance) on the outer product of the given
 parameter values and write an xarray/NetCDF file with X, V, X_norm = X/(eps^2 l),
@@ -23,10 +25,15 @@ Each value flag takes a RANGE:
   start:stop:num          num equally spaced values from start to stop (inclusive)
   start:stop:num:log      num logarithmically spaced values (start, stop > 0)
   start:stop:num:lin      same as start:stop:num
-Ranges must not be empty and must increase (start < stop when num > 1).
+Ranges must not be empty and must increase (start < stop when num > 1; lists a < b < c).
 
-Finished chunks are written to --out as they complete (atomically); after an interruption,
-rerun the same command with --resume to compute only the missing points.
+--out is a Zarr store (a directory, e.g. big.zarr): each finished chunk is written as its own
+region with a checksum. An --out ending in .nc runs in the store OUT.zarr and is exported to
+that one NetCDF file when every point is done. After an interruption (Ctrl-C, SIGTERM, a kill,
+a lost Dask cluster), rerun the same command with --resume: the saved chunks are verified and
+only the missing (or corrupt) ones computed. `magswim sweep export STORE OUT.nc` writes a
+finished store as one NetCDF file. Sweeps of more than --max-points points (default
+10,000,000) are refused with their estimated time and disk size.
 
 Physical sweeps over a device (a two-link device file or preset): --device with --frequency
 RANGE [Hz; values may carry units] and any number of --vary PATH=RANGE over its parameters
@@ -39,7 +46,8 @@ examples:
       --vary "joint1.stiffness=1e-18:1e-16:20:log" --out device.nc
   magswim sweep --alpha 1,5,20 --beta 0 --eps 0.4 --omega 0.01:100:200:log --out fig2.nc
   magswim sweep --alpha -5:15:200 --beta -0.5:1:200 --eps 0.4 --omega 1.8 --out grid.nc --json
-  magswim sweep ... --out big.nc --scheduler tcp://10.0.0.5:8786      # on a Dask cluster
+  magswim sweep ... --out big.zarr --scheduler tcp://10.0.0.5:8786    # on a Dask cluster
+  magswim sweep export big.zarr big.nc
 """
 
 
@@ -79,10 +87,29 @@ def parse_range(flag: str, text: str) -> np.ndarray:
         raise ParameterError(flag, text, "a comma-separated list of numbers") from None
     if not np.all(np.isfinite(vals)):
         raise ParameterError(flag, text, "a list of finite numbers")
+    if vals.size > 1 and not np.all(np.diff(vals) > 0):
+        raise ParameterError(flag, text, "an increasing list (a,b,c with a < b < c)")
     return vals
 
 
+def range_size(text: str) -> int | None:
+    """How many values a RANGE has, without making them (``None`` when it does not parse: the
+    parser then says why)."""
+    text = (text or "").strip()
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            return int(parts[2]) if len(parts) in (3, 4) else None
+        return len(text.split(","))
+    except ValueError:
+        return None
+
+
 def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "action", nargs="*", metavar="export STORE OUT.nc",
+        help="write the finished sweep in STORE as one NetCDF file (with --overwrite: replace)",
+    )  # fmt: skip
     g = parser.add_argument_group("grid (each a RANGE; see above)")
     g.add_argument(
         "--alpha", default=None, help="alpha = t_m/t_k values (required unless --device)"
@@ -98,7 +125,9 @@ def register(parser: argparse.ArgumentParser) -> None:
         help="a device parameter and its values (repeatable; values may carry units)",
     )  # fmt: skip
     g.add_argument("--drag-ratio", default="2", help="c_n/c_t values (default 2)")
-    parser.add_argument("--out", required=True, help="output NetCDF file (.nc)")
+    parser.add_argument(
+        "--out", default=None, help="output Zarr store (a directory), or a .nc file (required)"
+    )
     parser.add_argument("--resume", action="store_true", help="continue the sweep in --out")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing --out")
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address host:port")
@@ -108,6 +137,14 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--chunk-size", type=positive_int, default=1000, help="points per chunk (default 1000)"
     )
+    parser.add_argument(
+        "--max-points", type=positive_int, default=None,
+        help="the most points to start (default 10000000); a larger sweep is refused",
+    )  # fmt: skip
+    parser.add_argument(
+        "--cluster-timeout", type=float, default=None, metavar="S",
+        help="seconds a Dask cluster may have no worker or no scheduler (default 60)",
+    )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--json", action="store_true", help="print a JSON summary")
     parser.set_defaults(func=run)
@@ -178,9 +215,35 @@ def _device_axes(args: argparse.Namespace) -> dict[str, object]:
     return axes
 
 
-def run(args: argparse.Namespace) -> int:
-    from magswim.sweeps import status_summary, sweep
+def _note(text: str) -> None:
+    print(f"magswim: note: {text}", file=sys.stderr, flush=True)
 
+
+def _export(args: argparse.Namespace) -> int:
+    from magswim.sweeps.store import export
+
+    if len(args.action) != 3 or args.action[0] != "export":
+        raise ParameterError(
+            "sweep", " ".join(args.action), "flags only, or: magswim sweep export STORE OUT.nc"
+        )
+    out = export(args.action[1], args.action[2], overwrite=args.overwrite)
+    print(f"wrote {out}")
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    from magswim.sweeps.estimate import MAX_POINTS, check_size
+    from magswim.sweeps.executors import CLUSTER_TIMEOUT_S, local_workers
+    from magswim.sweeps.run import SweepInterrupted, run_sweep
+
+    if args.action:
+        return _export(args)
+    if not args.out:
+        raise ParameterError("--out", None, "given (a Zarr store directory, or a .nc file)")
+    max_points = args.max_points if args.max_points is not None else MAX_POINTS
+    timeout = args.cluster_timeout if args.cluster_timeout is not None else CLUSTER_TIMEOUT_S
+    if not (math.isfinite(timeout) and timeout > 0):
+        raise ParameterError("--cluster-timeout", args.cluster_timeout, "a number of seconds > 0")
     common = dict(
         out=args.out,
         resume=args.resume,
@@ -189,10 +252,27 @@ def run(args: argparse.Namespace) -> int:
         n_workers=args.workers,
         chunk_size=args.chunk_size,
         progress=False if args.no_progress else None,
+        max_points=max_points,
+        cluster_timeout=timeout,
+        note=_note,
     )
-    if args.device is not None:
-        ds = sweep(physical=_device_axes(args), **common)
-        return _report(args, ds, status_summary(ds))
+    try:
+        if args.device is not None:
+            return _report(args, run_sweep(physical=_device_axes(args), **common))
+        sizes = [range_size(getattr(args, name)) for name in ("alpha", "beta", "eps", "omega",
+                                                              "drag_ratio")]  # fmt: skip
+        if all(n is not None and n > 0 for n in sizes):  # refuse before making the values
+            workers = 1 if args.scheduler else local_workers(args.workers)[0]
+            check_size(math.prod(sizes), workers, max_points)  # type: ignore[arg-type]
+        return _dimensionless(args, common)
+    except SweepInterrupted as exc:
+        print(f"magswim: {exc}", file=sys.stderr, flush=True)
+        return exc.exit_code
+
+
+def _dimensionless(args: argparse.Namespace, common: dict) -> int:
+    from magswim.sweeps.run import run_sweep
+
     if args.frequency is not None or args.vary is not None:
         raise ParameterError(
             "--frequency/--vary", args.frequency or args.vary, "used with --device"
@@ -216,24 +296,24 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("--eps", args.eps, "values >= 0")
     if np.any(values["drag_ratio"] <= 0):
         raise ParameterError("--drag-ratio", args.drag_ratio, "values > 0")
-    ds = sweep(**values, **common)
-    return _report(args, ds, status_summary(ds))
+    return _report(args, run_sweep(**values, **common))
 
 
-def _report(args: argparse.Namespace, ds, counts: dict[str, int]) -> int:  # noqa: ANN001
-    """Print the summary of a finished sweep."""
-    ok = ds["status"].values == 0
-    xn = ds["X_norm"].values[ok & (ds["done"].values == 1)]
+def _report(args: argparse.Namespace, res) -> int:  # noqa: ANN001
+    """Print the summary of a finished sweep (counted chunk by chunk, not read back)."""
+    ds = res.dataset
+    counts = res.status
     summary = {
         "out": args.out,
         "dims": {k: int(v) for k, v in ds.sizes.items()},
-        "points": int(ds["done"].size),
-        "points_done": int(ds["done"].values.sum()),
-        "points_computed": int(ds.attrs["points_computed"]),
+        "points": int(res.points),
+        "points_done": int(res.points_done),
+        "points_computed": int(res.points_computed),
         "status": counts,
         "elapsed_s": ds.attrs["elapsed_s"],
-        "X_norm_min": float(xn.min()) if xn.size else None,
-        "X_norm_max": float(xn.max()) if xn.size else None,
+        "X_norm_min": res.X_norm_min,
+        "X_norm_max": res.X_norm_max,
+        "chunks_recomputed": len(res.chunks_recomputed),
     }
     if args.json:
         print_json(summary)

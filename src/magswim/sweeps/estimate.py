@@ -1,0 +1,82 @@
+"""How big a sweep is before it starts: points, time and disk, and the ``max_points`` refusal."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from magswim.errors import ParameterError
+from magswim.sweeps.storage import bytes_per_point
+
+#: Default most points a sweep starts without being asked for more (``max_points=``,
+#: ``--max-points``): about 2.4 h on 2 cores at :data:`SECONDS_PER_POINT`.
+MAX_POINTS = 10_000_000
+#: Sweeps of at least this many points print their estimate before starting (CLI).
+LARGE_SWEEP = 100_000
+#: Seconds of one core per point of the periodic solver in batches of 1000 (measured by
+#: ``benchmarks/bench_sweep_scale.py``: 1150 points/s on one core of the 2-core development
+#: machine, alpha = 5, eps = 0.4, omega log-spaced in [0.01, 100]; a rough guide, the rate
+#: depends on the parameters).
+SECONDS_PER_POINT = 1 / 1150
+#: Compressed store bytes per point, measured on the same benchmark (the uncompressed size is
+#: :func:`~magswim.sweeps.storage.bytes_per_point`).
+STORE_BYTES_PER_POINT = 40.0
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A sweep's size: ``points``, its ``seconds`` on ``workers`` cores, ``disk_bytes``."""
+
+    points: int
+    workers: int
+    seconds: float
+    disk_bytes: float
+
+    def __str__(self) -> str:
+        return (
+            f"{self.points:,} points, about {_duration(self.seconds)} on {self.workers} "
+            f"worker{'s' if self.workers != 1 else ''}, about {_size(self.disk_bytes)} on disk"
+        )
+
+
+def estimate(points: int, workers: int, mode: str = "dimensionless") -> Estimate:
+    """The estimate of a sweep of ``points`` points on ``workers`` cores (see the constants)."""
+    workers = max(1, int(workers))
+    disk = points * min(float(bytes_per_point(mode)), STORE_BYTES_PER_POINT * 2)
+    return Estimate(int(points), workers, points * SECONDS_PER_POINT / workers, disk)
+
+
+def check_size(points: int, workers: int, max_points: int, mode: str = "dimensionless") -> Estimate:
+    """The estimate, or a :class:`ParameterError` (with the estimate) above ``max_points``."""
+    est = estimate(points, workers, mode)
+    if points > max_points:
+        raise ParameterError(
+            "max_points",
+            max_points,
+            f">= the sweep's {points:,} points to start it",
+            f"estimate: {est}; pass a larger --max-points (max_points=) to run it",
+        )
+    return est
+
+
+def _duration(s: float) -> str:
+    if s < 90:
+        return f"{max(s, 1):.0f} s"
+    if s < 5400:
+        return f"{s / 60:.0f} min"
+    if s < 2 * 86400:
+        return f"{s / 3600:.1f} h"
+    return f"{s / 86400:.1f} days"
+
+
+def _size(b: float) -> str:
+    for unit in ("B", "kB", "MB", "GB", "TB", "PB"):
+        if b < 1000 or unit == "PB":
+            return f"{b:.0f} {unit}" if unit == "B" else f"{b:.3g} {unit}"
+        b /= 1000
+    return f"{b:.3g} PB"  # pragma: no cover
+
+
+def grid_size(sizes: list[int]) -> int:
+    """Number of points of a grid with these axis lengths (exact integer)."""
+    return math.prod(int(n) for n in sizes)

@@ -1,0 +1,401 @@
+"""The on-disk sweep store: a Zarr (format 3) directory written one chunk region at a time, with
+a checksum per chunk, an exclusive lock, and safe creation, replacement and NetCDF export.
+
+Layout: every variable of :func:`~magswim.sweeps.storage.variable_specs` is a Zarr array of the
+grid's shape, chunked as the sweep's chunks (:func:`~magswim.sweeps.grid.chunk_shape`), so a
+finished chunk is written as its own region: the total I/O is O(N) and the writer holds one
+chunk at a time. ``chunk_checksum`` (one 64-bit BLAKE2b value per chunk, 0 = not written) is
+written after the chunk's values; on resume every chunk with a checksum is read back and
+checked, and a chunk whose values do not match (or cannot be read) is computed again.
+
+Safety: the store is created in a temporary directory beside it and renamed into place (a sweep
+killed during start-up leaves no store, only a temporary that the next run removes); the
+store's root ``zarr.json`` is held with :func:`fcntl.flock` while a sweep writes (a second writer is
+refused; the lock goes with the process, so a killed sweep never leaves a stale one); only
+regular files and directories are ever replaced (never a FIFO, device or symbolic link).
+"""
+
+from __future__ import annotations
+
+import errno
+import fcntl
+import os
+import shutil
+import stat
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from magswim.errors import ParameterError
+from magswim.sweeps.grid import Grid
+from magswim.sweeps.storage import (
+    FILE_VERSION,
+    axis_attrs,
+    checksum,
+    dataset_attrs,
+    is_store,
+    open_sweep,
+    variable_specs,
+)
+
+#: Checksums per Zarr chunk of ``chunk_checksum`` (each update rewrites one such block, 8 KiB).
+CHECKSUM_BLOCK = 1024
+#: The file locked while a sweep writes: the store's own root metadata (never rewritten after
+#: creation), so the lock needs no file of its own.
+LOCK_NAME = "zarr.json"
+
+
+def _kind(path: Path) -> str | None:
+    """``None`` (nothing there), ``"file"``, ``"dir"``, or what else it is (never followed:
+    a symbolic link is ``"symbolic link"``, dangling or not)."""
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return None
+    if stat.S_ISLNK(st.st_mode):
+        return "symbolic link"
+    if stat.S_ISREG(st.st_mode):
+        return "file"
+    if stat.S_ISDIR(st.st_mode):
+        return "dir"
+    for test, name in (
+        (stat.S_ISFIFO, "FIFO"),
+        (stat.S_ISCHR, "character device"),
+        (stat.S_ISBLK, "block device"),
+        (stat.S_ISSOCK, "socket"),
+    ):
+        if test(st.st_mode):
+            return name
+    return "special file"  # pragma: no cover
+
+
+def check_target(name: str, path: Path, *, want: str, replace: bool) -> str | None:
+    """Check that ``path`` may be written as a ``want`` (``"file"`` or ``"dir"``): its parent is
+    a writable directory, and what is there (returned) is nothing or of that kind; with
+    ``replace``, anything else is refused; without it, the caller decides about an existing
+    one."""
+    parent = path.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise ParameterError(name, str(path), "a path in an existing, writable directory")
+    kind = _kind(path)
+    if kind is None or kind == want:
+        return kind
+    what = "a NetCDF file" if want == "file" else "a sweep store directory"
+    if kind == "symbolic link":
+        raise ParameterError(name, str(path), f"{what}, not a symbolic link (never replaced)")
+    if kind in ("file", "dir"):
+        other = "a directory" if kind == "dir" else "a file"
+        raise ParameterError(name, str(path), f"{what} (it is {other})")
+    raise ParameterError(name, str(path), f"{what} (it is a {kind}: never replaced)")
+
+
+class Lock:
+    """An exclusive :func:`fcntl.flock` on the existing file ``path``, held until
+    :meth:`release` or the process ends (so a killed sweep never leaves a stale lock)."""
+
+    def __init__(self, path: Path, *, what: str) -> None:
+        self.path = path
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            os.close(fd)
+            if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+                raise ParameterError(
+                    "out", what, "a store no other sweep is writing", "another sweep holds its lock"
+                ) from None
+            raise
+        self.fd: int | None = fd
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing the descriptor releases the flock
+            self.fd = None
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # pragma: no cover - another user's process
+        return True
+    return True
+
+
+def clean_stale(path: Path) -> int:
+    """Remove what killed sweeps left beside ``path`` (``.NAME.tmp-PID``, ``.NAME.old-PID``,
+    of processes that are gone, and not locked) and inside it (Zarr's ``*.partial`` files, when
+    the caller holds the store's lock). Returns how many were removed."""
+    removed = 0
+    parent = path.parent
+    for pattern in (f".{path.name}.tmp-*", f".{path.name}.old-*"):
+        for p in parent.glob(pattern):
+            try:
+                pid = int(p.name.rsplit("-", 1)[1])
+            except ValueError:
+                continue
+            if pid != os.getpid() and _pid_alive(pid):
+                continue
+            if p.is_dir() and not p.is_symlink():
+                try:
+                    lock = Lock(p / LOCK_NAME, what=str(p)) if (p / LOCK_NAME).exists() else None
+                except ParameterError:
+                    continue  # still held: not stale
+                shutil.rmtree(p, ignore_errors=True)
+                if lock is not None:
+                    lock.release()
+            elif _kind(p) == "file":
+                p.unlink(missing_ok=True)
+            removed += 1
+    return removed
+
+
+def _remove_partials(root: Path) -> int:
+    n = 0
+    for dirpath, _, files in os.walk(root):
+        for f in files:
+            if f.endswith(".partial"):
+                Path(dirpath, f).unlink(missing_ok=True)
+                n += 1
+    return n
+
+
+def stale_start(path: Path) -> bool:
+    """Whether a sweep on ``path`` was killed during its start-up (a temporary store is left
+    beside it)."""
+    return any(path.parent.glob(f".{path.name}.tmp-*"))
+
+
+class Store:
+    """An open, locked sweep store (see the module's description)."""
+
+    def __init__(self, path: Path, lock: Lock) -> None:
+        import zarr
+
+        self.path = path
+        self.lock = lock
+        self.root = zarr.open_group(path, mode="r+", zarr_format=3)
+        attrs = dict(self.root.attrs)
+        if attrs.get("magswim_sweep_version") != FILE_VERSION:
+            lock.release()
+            raise ParameterError("out", str(path), f"a magswim sweep store (version {FILE_VERSION})")
+        self.attrs = attrs
+        axes = str(attrs["axes"]).split()
+        coords = {a: np.asarray(self.root[a][:], dtype=float) for a in axes}
+        self.grid = Grid(str(attrs["mode"]), coords, int(attrs["chunk_size"]))
+        self.specs = variable_specs(self.grid.mode)
+        self.names = list(self.specs)
+        self.arrays = {name: self.root[name] for name in self.names}
+        self.checksums = self.root["chunk_checksum"]
+
+    # -- creation -----------------------------------------------------------------------------
+    @classmethod
+    def create(
+        cls,
+        path: Path,
+        grid: Grid,
+        sweep_id: str,
+        options: Mapping[str, object],
+        *,
+        replace: bool = False,
+    ) -> Store:
+        """A new store at ``path``, built beside it and renamed into place. With ``replace``,
+        an existing store (or empty directory) there is replaced (after taking its lock)."""
+        import zarr
+
+        old_lock = None
+        if replace and _kind(path) == "dir":
+            if any(path.iterdir()) and not is_store(path):
+                raise ParameterError(
+                    "out", str(path), "a sweep store or an empty directory to replace"
+                )
+            if (path / LOCK_NAME).exists():
+                old_lock = Lock(path / LOCK_NAME, what=str(path))
+        tmp = path.parent / f".{path.name}.tmp-{os.getpid()}"
+        shutil.rmtree(tmp, ignore_errors=True)
+        tmp.mkdir()
+        lock = None
+        try:
+            root = zarr.open_group(
+                tmp, mode="w-", zarr_format=3, attributes=dataset_attrs(grid, sweep_id, options)
+            )
+            for a in grid.axes:
+                values = grid.coords[a]
+                arr = root.create_array(
+                    a,
+                    shape=values.shape,
+                    chunks=(min(values.size, 1 << 20),),
+                    dtype="f8",
+                    fill_value=np.nan,
+                    dimension_names=[a],
+                    attributes=axis_attrs(grid.mode, a),
+                )
+                arr[:] = values
+            for name, (dt, fill, attrs) in variable_specs(grid.mode).items():
+                root.create_array(
+                    name,
+                    shape=grid.shape,
+                    chunks=grid.chunks_shape,
+                    dtype=dt,
+                    fill_value=fill,
+                    dimension_names=list(grid.axes),
+                    attributes=_json_attrs(attrs),
+                )
+            root.create_array(
+                "chunk_checksum",
+                shape=(grid.n_chunks,),
+                chunks=(min(grid.n_chunks, CHECKSUM_BLOCK),),
+                dtype="u8",
+                fill_value=0,
+                dimension_names=["chunk"],
+                attributes={"long_name": "BLAKE2b-64 checksum of each chunk (0: not written)"},
+            )
+            lock = Lock(tmp / LOCK_NAME, what=str(path))  # after the arrays: root metadata final
+            trash = None
+            if replace and _kind(path) == "dir":
+                trash = path.parent / f".{path.name}.old-{os.getpid()}"
+                os.rename(path, trash)
+            try:
+                os.rename(tmp, path)
+            except OSError as exc:
+                if exc.errno in (errno.ENOTEMPTY, errno.EEXIST):
+                    raise ParameterError(
+                        "out", str(path), "a new store", "another sweep created it meanwhile"
+                    ) from None
+                raise
+            if trash is not None:
+                shutil.rmtree(trash, ignore_errors=True)
+        except BaseException:
+            if lock is not None:
+                lock.release()
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        finally:
+            if old_lock is not None:
+                old_lock.release()
+        lock.path = path / LOCK_NAME
+        return cls(path, lock)
+
+    @classmethod
+    def open(cls, path: Path) -> Store:
+        """Open and lock the existing store at ``path`` (its stale temporary files removed)."""
+        lock = Lock(path / LOCK_NAME, what=str(path))
+        try:
+            _remove_partials(path)
+            return cls(path, lock)
+        except ParameterError:
+            raise
+        except Exception as exc:
+            lock.release()
+            raise ParameterError(
+                "out", str(path), "a readable magswim sweep store", f"corrupt: {exc}"
+            ) from None
+
+    # -- chunks -------------------------------------------------------------------------------
+    def write(self, k: int, values: Mapping[str, np.ndarray]) -> None:
+        """Write chunk ``k``'s values as their region (``done`` last), then its checksum."""
+        region = self.grid.chunk(k).region
+        for name in self.names:
+            self.arrays[name][region] = values[name]
+        self.checksums[k] = np.uint64(checksum(values, self.names))
+
+    def read(self, k: int) -> dict[str, np.ndarray]:
+        region = self.grid.chunk(k).region
+        return {name: np.asarray(self.arrays[name][region]) for name in self.names}
+
+    def verify(self, on_chunk=None) -> tuple[np.ndarray, list[int]]:  # noqa: ANN001
+        """Check every chunk that has a checksum: returns the mask of good chunks and the
+        numbers of corrupt ones (values that do not match their checksum, or unreadable).
+        ``on_chunk(k, values)`` is called with every good chunk's values."""
+        n = self.grid.n_chunks
+        good = np.zeros(n, dtype=bool)
+        corrupt: list[int] = []
+        for b in range(0, n, CHECKSUM_BLOCK):
+            try:
+                sums = np.asarray(self.checksums[b : b + CHECKSUM_BLOCK], dtype=np.uint64)
+            except Exception:  # noqa: BLE001 - an unreadable checksum block: recompute its chunks
+                sums = np.zeros(min(CHECKSUM_BLOCK, n - b), dtype=np.uint64)
+                corrupt.extend(range(b, b + sums.size))
+            for i in np.flatnonzero(sums):
+                k = int(b + i)
+                try:
+                    values = self.read(k)
+                    ok = checksum(values, self.names) == int(sums[i])
+                except Exception:  # noqa: BLE001 - unreadable chunk (corrupt compressed data)
+                    ok = False
+                if ok:
+                    good[k] = True
+                    if on_chunk is not None:
+                        on_chunk(k, values)
+                else:
+                    corrupt.append(k)
+        return good, corrupt
+
+    def close(self) -> None:
+        self.lock.release()
+
+
+def _json_attrs(attrs: Mapping[str, object]) -> dict[str, object]:
+    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in attrs.items()}
+
+
+def export(store: str | Path, out: str | Path, *, overwrite: bool = False) -> Path:
+    """Write the finished sweep in ``store`` to one NetCDF file ``out`` (atomically: a
+    temporary file beside it, then :func:`os.replace`). Every chunk is verified first.
+
+    Raises
+    ------
+    ParameterError
+        When ``store`` is not a store, is being written, has missing or corrupt chunks, or
+        ``out`` exists (without ``overwrite``) or is not a regular file.
+    """
+    store, out = Path(store), Path(out)
+    if not is_store(store):
+        raise ParameterError("STORE", str(store), "a magswim sweep store (a directory)")
+    if out.suffix != ".nc":
+        raise ParameterError("OUT", str(out), "a NetCDF file name ending in .nc")
+    kind = check_target("OUT", out, want="file", replace=overwrite)
+    if kind is not None and not overwrite:
+        raise ParameterError("OUT", str(out), "a new file (it exists: pass --overwrite)")
+    s = Store.open(store)
+    try:
+        good, corrupt = s.verify()
+        if corrupt:
+            raise ParameterError(
+                "STORE",
+                str(store),
+                "a store whose chunks match their checksums",
+                f"{len(corrupt)} corrupt chunk(s): run the sweep again with --resume",
+            )
+        if not good.all():
+            raise ParameterError(
+                "STORE",
+                str(store),
+                "a finished sweep",
+                f"{int((~good).sum())} of {good.size} chunks not done: finish it with --resume",
+            )
+        write_netcdf(s, out)
+    finally:
+        s.close()
+    return out
+
+
+def write_netcdf(store: Store, out: Path) -> None:
+    """Stream the store into a NetCDF file (dask, a few chunks in memory), atomically."""
+    ds = xr.open_zarr(store.path, consolidated=False, chunks="auto", zarr_format=3)
+    ds = ds.drop_vars("chunk_checksum")
+    encoding = {name: {"zlib": True, "complevel": 1} for name in ds.data_vars}
+    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, out)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    # a quick look that it reads back as the same sweep
+    open_sweep(out, sweep_id=str(store.attrs["sweep_id"]))
