@@ -1,4 +1,5 @@
-"""Interrupted sweeps lose nothing: SIGKILL of the sweep process, death of a Dask worker."""
+"""Interrupted sweeps lose nothing: SIGKILL of the sweep process (a real subprocess), death of a
+Dask worker (its chunks rerun elsewhere)."""
 
 from __future__ import annotations
 
@@ -21,12 +22,12 @@ OMEGA_RANGE = (0.01, 100.0, 300)
 def _done(path) -> int:
     try:
         return int(open_sweep(path)["done"].sum())
-    except Exception:  # file not there yet
+    except Exception:  # store not there yet
         return -1
 
 
 def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
-    out = tmp_path / "killed.nc"
+    out = tmp_path / "killed.zarr"
     lo, hi, num = OMEGA_RANGE
     cmd = [
         sys.executable, "-m", "magswim.cli.main", "sweep",
@@ -49,7 +50,7 @@ def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == -signal.SIGKILL
-    partial = open_sweep(out)  # the file on disk is a valid sweep: atomic writes
+    partial = open_sweep(out)  # the store on disk is a valid sweep: atomic chunk writes
     done_before = int(partial["done"].sum())
     assert 0 < done_before < total
     # finished points were written with their values
@@ -67,6 +68,8 @@ def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
     # resuming a finished sweep computes nothing
     again = sweep(alpha=ALPHA, beta=0.0, eps=0.4, omega=omega, out=out, resume=True)
     assert again.attrs["points_computed"] == 0
+    # a SIGKILL leaves no temporary behind once the next run has started
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
 
 
 @pytest.mark.slow
@@ -75,7 +78,7 @@ def test_dask_worker_death_during_run(tmp_path):
     chunks elsewhere and the result equals the local run; finished chunks are on disk."""
     distributed = pytest.importorskip("distributed")
     omega = np.geomspace(0.01, 100.0, 200)
-    out = tmp_path / "dask.nc"
+    out = tmp_path / "dask.zarr"
     with (
         distributed.LocalCluster(
             n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None

@@ -297,9 +297,19 @@ class Store:
     # -- chunks -------------------------------------------------------------------------------
     def write(self, k: int, values: Mapping[str, np.ndarray]) -> None:
         """Write chunk ``k``'s values as their region (``done`` last), then its checksum."""
+        import asyncio
+
+        from zarr.core.sync import sync
+
         region = self.grid.chunk(k).region
-        for name in self.names:
-            self.arrays[name][region] = values[name]
+
+        async def put(names: list[str]) -> None:
+            await asyncio.gather(
+                *(self.arrays[n].async_array.setitem(region, values[n]) for n in names)
+            )
+
+        sync(put(self.names[:-1]))  # every value concurrently (Zarr's own event loop) ...
+        sync(put(self.names[-1:]))  # ... then ``done``, then the checksum
         self.checksums[k] = np.uint64(checksum(values, self.names))
 
     def read(self, k: int) -> dict[str, np.ndarray]:
@@ -389,8 +399,13 @@ def write_netcdf(store: Store, out: Path) -> None:
     ds = ds.drop_vars("chunk_checksum")
     encoding = {name: {"zlib": True, "complevel": 1} for name in ds.data_vars}
     tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
+    import dask
+
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        # this thread, a chunk at a time: never a distributed client that happens to be the
+        # default one (e.g. of a cluster that is gone)
+        with dask.config.set(scheduler="synchronous"):
+            ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, out)
