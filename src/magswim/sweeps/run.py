@@ -542,6 +542,19 @@ class _Runner:
                     if sig.signum is not None:
                         raise _Stop from None
                     raise
+                except cf.CancelledError:
+                    if self.client is None:
+                        raise
+                    raise ex.ClusterLostError(
+                        "the Dask cluster stopped answering: its scheduler is gone (it "
+                        "cancelled the chunks in flight)"
+                    ) from None
+                except Exception as exc:
+                    if self.client is None:
+                        raise
+                    raise ex.ClusterLostError(
+                        f"a chunk failed on the Dask cluster ({type(exc).__name__}: {exc})"
+                    ) from None
                 record(k, values)
             if self.watch is not None:
                 self.watch.check()

@@ -244,6 +244,18 @@ def run(args: argparse.Namespace) -> int:
     timeout = args.cluster_timeout if args.cluster_timeout is not None else CLUSTER_TIMEOUT_S
     if not (math.isfinite(timeout) and timeout > 0):
         raise ParameterError("--cluster-timeout", args.cluster_timeout, "a number of seconds > 0")
+    if args.scheduler:
+        # the sweep reports a lost cluster on one line; distributed's own log (reconnection
+        # attempts, tracebacks) would print dozens
+        import logging
+
+        import distributed  # noqa: F401 - configures its loggers, which are then silenced
+
+        for name in list(logging.root.manager.loggerDict):
+            if name == "distributed" or name.startswith("distributed."):
+                logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+        for h in logging.getLogger("distributed").handlers:
+            h.setLevel(logging.CRITICAL + 1)
     common = dict(
         out=args.out,
         resume=args.resume,
