@@ -127,7 +127,8 @@ def main() -> None:
         print(f"driver peak RSS: {rss:.0f} MB (after imports: {rss0:.0f} MB; target < 500 MB)")
         print(f"driver write time {timer.seconds:.1f} s against worker compute "
               f"{timer.compute:.1f} s: {100 * timer.seconds / timer.compute:.2f} % "
-              f"(target < 10 %); {1000 * timer.seconds / timer.chunks:.1f} ms per chunk")  # fmt: skip
+              f"(target < 10 %); {1000 * timer.seconds / timer.chunks:.1f} ms "
+              "per chunk")  # fmt: skip
         print(f"store: {size / 1e6:.1f} MB, {size / a.points:.1f} bytes/point")
         per_core = rates[1]
         cores = 100 * 32

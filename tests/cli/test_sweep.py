@@ -47,6 +47,10 @@ def test_sweep_json_and_file(tmp_path, capsys):
         (["--omega", "0,1"], "> 0"),
         (["--omega", "nan"], "finite"),
         (["--eps", "-0.1"], ">= 0"),
+        (["--alpha", "5,1"], "increasing"),
+        (["--alpha", "1,1"], "increasing"),
+        (["--omega", "0.01:100:1000000000:log"], "estimate: 1,000,000,000 points"),
+        (["--cluster-timeout", "0"], "--cluster-timeout"),
     ],
 )
 def test_bad_ranges_one_line_exit_2(tmp_path, capsys, flags, needle):
@@ -69,3 +73,48 @@ def test_bad_output_and_resume_errors(tmp_path, capsys):
     assert main(base + ["--out", str(corrupt), "--resume"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "corrupt" in err[0]
+
+
+def test_huge_sweep_refused_before_any_value_is_made(tmp_path, capsys):
+    # 1e9 omega values would be an 8 GB array: the refusal comes from the range's size alone
+    argv = ["sweep", "--alpha", "1,5", "--omega", "0.01:100:1000000000:log",
+            "--out", str(tmp_path / "x.zarr")]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "2,000,000,000 points" in err[0] and "on disk" in err[0]
+    assert "--max-points" in err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_notes_workers_capped_and_estimate(tmp_path, capsys, monkeypatch):
+    import magswim.sweeps.run as run_mod
+    from magswim.sweeps.executors import cpu_count
+
+    monkeypatch.setattr(run_mod, "LARGE_SWEEP", 4)  # so that this small sweep counts as large
+    argv = ["sweep", "--alpha", "1,5", "--omega", "1,2", "--workers", "400", "--no-progress",
+            "--out", str(tmp_path / "x.zarr")]  # fmt: skip
+    assert main(argv) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert (
+        err[0]
+        == f"magswim: note: 400 workers capped at {cpu_count()} (the CPUs this process may use)"
+    )
+    assert err[1].startswith("magswim: note: sweep of 4 points, about") and "on disk" in err[1]
+
+
+def test_export_command(tmp_path, capsys):
+    store, nc = tmp_path / "s.zarr", tmp_path / "s.nc"
+    argv = ["sweep", "--alpha", "1,5", "--omega", "0.1:10:6:log", "--workers", "1",
+            "--out", str(store), "--no-progress"]  # fmt: skip
+    assert main(argv) == 0
+    assert main(["sweep", "export", str(store), str(nc)]) == 0
+    assert capsys.readouterr().out.strip().endswith(f"wrote {nc}")
+    np.testing.assert_array_equal(open_sweep(nc)["X"].values, open_sweep(store)["X"].values)
+    for bad, word in ((["sweep", "export", str(store)], "export STORE OUT.nc"),
+                      (["sweep", "exprot", str(store), str(nc)], "export STORE OUT.nc"),
+                      (["sweep", "export", str(store), str(nc)], "exists"),
+                      (["sweep", "export", str(store), str(tmp_path / "s.txt")], ".nc"),
+                      (["sweep", "export", str(nc), str(tmp_path / "t.nc")], "store")):  # fmt: skip
+        assert main(bad) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and word in err[0], err

@@ -58,7 +58,8 @@ def test_cluster_loss_is_one_line_and_keeps_the_work(tmp_path, victim):
         out = tmp_path / "s.zarr"
         cmd = [sys.executable, "-m", "magswim.cli.main", "sweep", "--alpha", "1,5,20",
                "--omega", "0.01:100:300:log", "--out", str(out), "--scheduler", address,
-               "--chunk-size", "10", "--cluster-timeout", str(TIMEOUT_S), "--no-progress"]  # fmt: skip
+               "--chunk-size", "10", "--cluster-timeout", str(TIMEOUT_S),
+               "--no-progress"]  # fmt: skip
         sweep_proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                       text=True)  # fmt: skip
         deadline = time.monotonic() + 90

@@ -9,7 +9,9 @@ import pytest
 from magswim.errors import ParameterError
 from magswim.sweeps.grid import Grid, chunk_shape
 
-AXES = dict(alpha=[1.0, 2.0, 3.0], beta=[0.0, 0.5], eps=0.4, drag_ratio=2.0, omega=np.arange(1, 8.0))
+AXES = dict(
+    alpha=[1.0, 2.0, 3.0], beta=[0.0, 0.5], eps=0.4, drag_ratio=2.0, omega=np.arange(1, 8.0)
+)
 
 
 @pytest.mark.parametrize("chunk_size", [1, 3, 7, 8, 13, 14, 41, 42, 1000])

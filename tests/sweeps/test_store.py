@@ -105,7 +105,8 @@ def test_a_second_writer_is_refused(tmp_path, capsys):
 def test_two_sweeps_started_together_one_wins(tmp_path):
     out = tmp_path / "s.zarr"
     cmd = [sys.executable, "-m", "magswim.cli.main", "sweep", "--alpha", "1,5",
-           "--omega", "0.1:10:30:log", "--workers", "1", "--out", str(out), "--no-progress"]  # fmt: skip
+           "--omega", "0.1:10:30:log", "--workers", "1", "--out", str(out),
+           "--no-progress"]  # fmt: skip
     procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(2)]  # fmt: skip
     results = [(p.wait(timeout=120), p.stderr.read()) for p in procs]

@@ -42,7 +42,7 @@ class Estimate:
 def estimate(points: int, workers: int, mode: str = "dimensionless") -> Estimate:
     """The estimate of a sweep of ``points`` points on ``workers`` cores (see the constants)."""
     workers = max(1, int(workers))
-    disk = points * min(float(bytes_per_point(mode)), STORE_BYTES_PER_POINT * 2)
+    disk = points * STORE_BYTES_PER_POINT * bytes_per_point(mode) / bytes_per_point("dimensionless")
     return Estimate(int(points), workers, points * SECONDS_PER_POINT / workers, disk)
 
 

@@ -337,7 +337,9 @@ def run_sweep(
         except _Stop:
             runner.abort()
             where = None if target.store is None else str(target.out)
-            raise SweepInterrupted(sig.signum or signal.SIGINT, tally.done, grid.size, where) from None
+            raise SweepInterrupted(
+                sig.signum or signal.SIGINT, tally.done, grid.size, where
+            ) from None
         except ex.ClusterLostError as exc:
             runner.abort()
             where = "memory" if target.store is None else str(target.out)
@@ -508,13 +510,16 @@ class _Runner:
         elif executor is not None:
             self.pool = executor
             self.slots = getattr(executor, "_max_workers", None) or 2
-        elif workers > 1:
-            self.pool = ex.start_pool(workers)
-            self.own_pool = True
-            self.slots = workers
+        self.workers = workers  # local processes, started when there is work (run)
         self.inflight: dict[cf.Future, int] = {}
 
     def run(self, grid: Grid, todo: np.ndarray, options, record, sig: _Signals) -> None:  # noqa: ANN001
+        if todo.size == 0:
+            return
+        if self.pool is None and self.client is None and self.workers > 1 and todo.size > 1:
+            self.pool = ex.start_pool(self.workers)
+            self.own_pool = True
+            self.slots = self.workers
         if self.pool is None:
             for k in todo:
                 record(int(k), ex.solve_chunk(grid, int(k), options))
@@ -594,5 +599,3 @@ def _axes(alpha, beta, eps, omega, drag_ratio, physical):  # noqa: ANN001, ANN20
     return "dimensionless", dict(
         alpha=alpha, beta=beta, eps=eps, omega=omega, drag_ratio=drag_ratio
     )
-
-

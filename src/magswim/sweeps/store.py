@@ -181,7 +181,9 @@ class Store:
         attrs = dict(self.root.attrs)
         if attrs.get("magswim_sweep_version") != FILE_VERSION:
             lock.release()
-            raise ParameterError("out", str(path), f"a magswim sweep store (version {FILE_VERSION})")
+            raise ParameterError(
+                "out", str(path), f"a magswim sweep store (version {FILE_VERSION})"
+            )
         self.attrs = attrs
         axes = str(attrs["axes"]).split()
         coords = {a: np.asarray(self.root[a][:], dtype=float) for a in axes}
