@@ -193,3 +193,36 @@ def test_export_refuses_an_unfinished_store(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not done" in err[0]
     assert not (tmp_path / "s.nc").exists()
+
+
+MEMORY_PROBE = """
+import resource, sys, numpy as np
+from magswim.sweeps import executors, sweep
+
+def fake(alpha, beta, eps, omega, drag_ratio, options=None):
+    n = np.size(alpha)
+    return {"X": np.asarray(omega, dtype=float), "V": np.zeros(n),
+            "status": np.zeros(n, dtype=np.int8), "n_harmonics": np.ones(n, dtype=np.int16),
+            "floquet_max": np.zeros(n)}
+
+executors.solve_points = fake  # a fast stand-in: only the sweep's own memory is measured
+a, out = int(sys.argv[1]), sys.argv[2]  # a x 10 a points: the axes stay short
+sweep(alpha=np.linspace(1, 20, a), beta=0.0, eps=0.4, omega=np.geomspace(0.1, 10, 10 * a),
+      out=out, n_workers=1, chunk_size=1000)
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def test_memory_does_not_grow_with_the_grid(tmp_path):
+    """The writer holds a few chunks whatever the grid: the peak resident memory of a sweep
+    100x larger is about the same (real subprocesses; the solver replaced by a fast stand-in)."""
+    peak_kb = {}
+    for a in (14, 140):  # 1,960 and 196,000 points
+        proc = subprocess.run(
+            [sys.executable, "-c", MEMORY_PROBE, str(a), str(tmp_path / f"{a}.zarr")],
+            capture_output=True, text=True, timeout=120, check=True,
+        )  # fmt: skip
+        peak_kb[a] = int(proc.stdout.split()[-1])
+    # the full-grid arrays of the large sweep would add 196_000 x 69 B (every variable) = 13.5
+    # MB; what grows with it (axes, checksums) is < 0.1 MB; RSS noise a few MB
+    assert peak_kb[140] - peak_kb[14] < 6_000, peak_kb

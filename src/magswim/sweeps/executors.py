@@ -226,6 +226,7 @@ class ClusterWatch:
         self.timeout = float(check.positive("cluster_timeout", timeout))
         self.bad_since: float | None = None
         self.why = ""
+        self.threads = 0  # worker threads at the last check (the cluster may grow)
         self._last = 0.0
 
     def _state(self) -> str | None:
@@ -238,8 +239,10 @@ class ClusterWatch:
             )
         except Exception:  # noqa: BLE001 - any failure to ask is an unreachable scheduler
             return "its scheduler cannot be reached"
-        if not info.get("workers"):
+        workers = info.get("workers") or {}
+        if not workers:
             return "it has no worker"
+        self.threads = sum(int(w.get("nthreads", 1)) for w in workers.values())
         return None
 
     def check(self) -> None:

@@ -524,11 +524,11 @@ class _Runner:
             for k in todo:
                 record(int(k), ex.solve_chunk(grid, int(k), options))
             return
-        window = 2 * self.slots + 2
         it = iter(todo)
         exhausted = False
         while True:
-            while not exhausted and len(self.inflight) < window:
+            threads = max(self.slots, self.watch.threads if self.watch is not None else 0)
+            while not exhausted and len(self.inflight) < 2 * threads + 2:
                 k = next(it, None)
                 if k is None:
                     exhausted = True

@@ -16,7 +16,7 @@ NAME = "sweep"
 HELP = "exact X and V on a grid of alpha, beta, eps, omega (Zarr/NetCDF, resumable, local or Dask)"
 DESCRIPTION = """\
 Solve the periodic steady state exactly (harmonic balance) on the outer product of the given
-parameter values and write an xarray/NetCDF file with X, V, X_norm = X/(eps^2 l),
+parameter values and write a Zarr store (or a NetCDF file) with X, V, X_norm = X/(eps^2 l),
 V_norm = V/(eps^2 l/t_m), the leading-order values (eq. 8), eq. (5) stability, the solver status,
 Floquet multipliers and harmonics. Units: l = 1, t_m = 1 (omega in 1/t_m).
 
@@ -143,7 +143,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     parser.add_argument(
         "--cluster-timeout", type=float, default=None, metavar="S",
-        help="seconds a Dask cluster may have no worker or no scheduler (default 60)",
+        help="seconds a Dask cluster may have no worker or no scheduler before the sweep "
+        "stops (default 60)",
     )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--json", action="store_true", help="print a JSON summary")
