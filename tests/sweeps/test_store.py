@@ -226,3 +226,16 @@ def test_memory_does_not_grow_with_the_grid(tmp_path):
     # the full-grid arrays of the large sweep would add 196_000 x 69 B (every variable) = 13.5
     # MB; what grows with it (axes, checksums) is < 0.1 MB; RSS noise a few MB
     assert peak_kb[140] - peak_kb[14] < 6_000, peak_kb
+
+
+def test_workers_write_their_chunks(tmp_path, reference):
+    out = tmp_path / "s.zarr"
+    kw = dict(KW, n_workers=2)
+    res = run_sweep(out=out, write_on_workers=True, **kw)
+    assert res.points_computed == 60 and res.status == {"success": 60}
+    # the same chunks, written by the worker processes, with checksums the resume verifies
+    np.testing.assert_array_equal(open_sweep(out)["X"].values, reference["X"].values)
+    again = run_sweep(out=out, resume=True, **kw)
+    assert again.points_computed == 0 and again.chunks_recomputed == []
+    with pytest.raises(ParameterError, match="write_on_workers"):
+        sweep(write_on_workers=True, **KW)

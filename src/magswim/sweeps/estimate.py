@@ -18,9 +18,9 @@ LARGE_SWEEP = 100_000
 #: machine, alpha = 5, eps = 0.4, omega log-spaced in [0.01, 100]; a rough guide, the rate
 #: depends on the parameters).
 SECONDS_PER_POINT = 1 / 1150
-#: Compressed store bytes per point, measured on the same benchmark (the uncompressed size is
-#: :func:`~magswim.sweeps.storage.bytes_per_point`).
-STORE_BYTES_PER_POINT = 40.0
+#: Compressed store bytes per point, measured on the same benchmark (1e6 points: 67.7 MB; the
+#: uncompressed size is :func:`~magswim.sweeps.storage.bytes_per_point`, 77 B).
+STORE_BYTES_PER_POINT = 68.0
 
 
 @dataclass(frozen=True)

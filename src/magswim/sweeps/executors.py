@@ -110,6 +110,27 @@ def solve_chunk(grid, k: int, options: Mapping[str, object]) -> dict[str, np.nda
     return chunk_values(grid, chunk, dimless, res)
 
 
+def solve_and_write_chunk(grid, k: int, options: Mapping[str, object], path: str) -> dict:  # noqa: ANN001
+    """Worker task of ``write_on_workers``: solve chunk ``k``, write it into the store at
+    ``path`` itself, and return only its checksum and a summary (``done``, status counts,
+    ``X_norm`` range), so that results never travel through the sweep process."""
+    from magswim.sweeps.store import write_on_worker
+
+    values = solve_chunk(grid, k, options)
+    value = write_on_worker(path, grid, k, values)
+    done = values["done"] == 1
+    codes, counts = np.unique(values["status"][done], return_counts=True)
+    xn = values["X_norm"][done & (values["status"] == 0)]
+    xn = xn[np.isfinite(xn)]
+    return {
+        "checksum": value,
+        "done": int(done.sum()),
+        "codes": dict(zip(codes.tolist(), counts.tolist(), strict=True)),
+        "lo": float(xn.min()) if xn.size else None,
+        "hi": float(xn.max()) if xn.size else None,
+    }
+
+
 def cpu_count() -> int:
     """CPUs this process may run on (the affinity mask where the platform has one)."""
     try:

@@ -40,6 +40,10 @@ from magswim.sweeps.grid import PHYSICAL_AXES, Grid, sweep_id
 from magswim.sweeps.storage import FILE_VERSION, MemoryResult, is_store, open_sweep
 from magswim.sweeps.store import Store, check_target, clean_stale, stale_start, write_netcdf
 
+#: The most points whose results may be in flight back to the sweep process at once (about
+#: 70 MB), unless the workers write their chunks themselves (``write_on_workers``).
+MAX_INFLIGHT_POINTS = 1_000_000
+
 
 class SweepInterrupted(KeyboardInterrupt):  # noqa: N818 - a KeyboardInterrupt, named as one
     """The sweep was stopped by SIGINT or SIGTERM; every finished chunk is saved.
@@ -95,6 +99,13 @@ class _Tally:
         xn = xn[np.isfinite(xn)]
         if xn.size:
             self.lo, self.hi = min(self.lo, float(xn.min())), max(self.hi, float(xn.max()))
+
+    def add_summary(self, s: Mapping) -> None:
+        self.done += int(s["done"])
+        for c, m in s["codes"].items():
+            self.codes[int(c)] = self.codes.get(int(c), 0) + int(m)
+        if s["lo"] is not None:
+            self.lo, self.hi = min(self.lo, s["lo"]), max(self.hi, s["hi"])
 
     def into(self, res: SweepResult) -> None:
         from magswim.sweeps.storage import status_attrs
@@ -167,6 +178,7 @@ def sweep(
     solver_options: Mapping[str, object] | None = None,
     max_points: int = MAX_POINTS,
     cluster_timeout: float = ex.CLUSTER_TIMEOUT_S,
+    write_on_workers: bool = False,
 ) -> xr.Dataset:
     """Exact ``X`` and ``V`` on a parameter grid, beside the leading order (paper, eq. 8).
 
@@ -213,6 +225,12 @@ def sweep(
     cluster_timeout
         Seconds a Dask cluster may have no worker, or an unreachable scheduler, before the sweep
         stops with :class:`~magswim.sweeps.executors.ClusterLostError` (finished chunks kept).
+    write_on_workers
+        Workers write their chunks into the store themselves and send back only a checksum
+        and a summary (the store must be on a filesystem they share with this process, e.g. a
+        cluster's parallel filesystem): the sweep process then neither holds nor writes
+        results, which is what lets a large cluster run at full speed. Off by default (the
+        calling process writes every chunk).
 
     Returns
     -------
@@ -261,6 +279,7 @@ def run_sweep(
     solver_options: Mapping[str, object] | None = None,
     max_points: int = MAX_POINTS,
     cluster_timeout: float = ex.CLUSTER_TIMEOUT_S,
+    write_on_workers: bool = False,
     note: Callable[[str], None] | None = None,
 ) -> SweepResult:
     """:func:`sweep`, returning a :class:`SweepResult` (the dataset and a summary); ``note``
@@ -280,6 +299,8 @@ def run_sweep(
     est = check_size(grid.size, workers, max_points, mode)
     sid = sweep_id(mode, grid.coords, options, FILE_VERSION)
     target = _Target.of(out, resume, overwrite)
+    if write_on_workers and target.store is None:
+        raise ParameterError("write_on_workers", True, "used with out= (the store they write)")
     notes: list[str] = []
 
     def say(text: str) -> None:
@@ -320,17 +341,24 @@ def run_sweep(
                 todo = np.arange(grid.n_chunks)
             bar = _bar(progress, grid, todo)
 
-            def record(k: int, values: Mapping[str, np.ndarray]) -> None:
+            def record(k: int, values: Mapping) -> None:
                 nonlocal computed
                 with sig.shield():
-                    store.write(k, values)
-                    tally.add(k, values)
-                    computed += int(values["done"].size)
+                    if "checksum" in values:  # written by the worker: record its checksum
+                        store.commit(k, int(values["checksum"]))
+                        tally.add_summary(values)
+                        n = int(values["done"])
+                    else:
+                        store.write(k, values)
+                        tally.add(k, values)
+                        n = int(values["done"].size)
+                    computed += n
                 if bar is not None:
-                    bar.update(int(values["done"].size))
+                    bar.update(n)
 
+            path = str(store.path) if write_on_workers and isinstance(store, Store) else None
             try:
-                runner.run(grid, todo, options, record, sig)
+                runner.run(grid, todo, options, record, sig, path)
             finally:
                 if bar is not None:
                     bar.close()
@@ -513,7 +541,9 @@ class _Runner:
         self.workers = workers  # local processes, started when there is work (run)
         self.inflight: dict[cf.Future, int] = {}
 
-    def run(self, grid: Grid, todo: np.ndarray, options, record, sig: _Signals) -> None:  # noqa: ANN001
+    def run(self, grid: Grid, todo: np.ndarray, options, record, sig, path=None) -> None:  # noqa: ANN001
+        """Solve the chunks ``todo`` and ``record`` each as it arrives; with ``path``, the
+        workers write them into that store (and return a summary)."""
         if todo.size == 0:
             return
         if self.pool is None and self.client is None and self.workers > 1 and todo.size > 1:
@@ -526,14 +556,21 @@ class _Runner:
             return
         it = iter(todo)
         exhausted = False
+        # results that come back to this process are bounded in points (memory); a summary of
+        # a chunk written by its worker is a few numbers
+        cap = None if path else max(2, MAX_INFLIGHT_POINTS // math.prod(grid.chunks_shape))
         while True:
             threads = max(self.slots, self.watch.threads if self.watch is not None else 0)
-            while not exhausted and len(self.inflight) < 2 * threads + 2:
+            window = 2 * threads + 2 if cap is None else min(2 * threads + 2, cap)
+            while not exhausted and len(self.inflight) < window:
                 k = next(it, None)
                 if k is None:
                     exhausted = True
                     break
-                fut = self.pool.submit(ex.solve_chunk, grid, int(k), options)
+                if path is None:
+                    fut = self.pool.submit(ex.solve_chunk, grid, int(k), options)
+                else:
+                    fut = self.pool.submit(ex.solve_and_write_chunk, grid, int(k), options, path)
                 self.inflight[fut] = int(k)
             if not self.inflight:
                 return

@@ -299,20 +299,12 @@ class Store:
     # -- chunks -------------------------------------------------------------------------------
     def write(self, k: int, values: Mapping[str, np.ndarray]) -> None:
         """Write chunk ``k``'s values as their region (``done`` last), then its checksum."""
-        import asyncio
+        write_region(self.arrays, self.names, self.grid.chunk(k).region, values)
+        self.commit(k, checksum(values, self.names))
 
-        from zarr.core.sync import sync
-
-        region = self.grid.chunk(k).region
-
-        async def put(names: list[str]) -> None:
-            await asyncio.gather(
-                *(self.arrays[n].async_array.setitem(region, values[n]) for n in names)
-            )
-
-        sync(put(self.names[:-1]))  # every value concurrently (Zarr's own event loop) ...
-        sync(put(self.names[-1:]))  # ... then ``done``, then the checksum
-        self.checksums[k] = np.uint64(checksum(values, self.names))
+    def commit(self, k: int, value: int) -> None:
+        """Record chunk ``k``'s checksum (after its values are on disk)."""
+        self.checksums[k] = np.uint64(value)
 
     def read(self, k: int) -> dict[str, np.ndarray]:
         region = self.grid.chunk(k).region
@@ -348,6 +340,39 @@ class Store:
 
     def close(self) -> None:
         self.lock.release()
+
+
+def write_region(arrays, names: list[str], region, values: Mapping[str, np.ndarray]) -> None:  # noqa: ANN001
+    """Write one chunk's ``values`` into their ``region`` of the Zarr ``arrays``: every variable
+    concurrently (on Zarr's own event loop), then ``done`` (the last name) once they are on
+    disk. Each chunk file is written to a temporary file and renamed by Zarr."""
+    import asyncio
+
+    from zarr.core.sync import sync
+
+    async def put(subset: list[str]) -> None:
+        await asyncio.gather(*(arrays[n].async_array.setitem(region, values[n]) for n in subset))
+
+    sync(put(names[:-1]))
+    sync(put(names[-1:]))
+
+
+_OPEN: dict[str, dict[str, object]] = {}
+
+
+def write_on_worker(path: str, grid: Grid, k: int, values: Mapping[str, np.ndarray]) -> int:
+    """What a worker does with ``write_on_workers``: write chunk ``k`` into the store at ``path``
+    (a filesystem the worker shares with the sweep process) and return its checksum, which the
+    sweep process records. The store's arrays are opened once per worker process."""
+    import zarr
+
+    names = list(variable_specs(grid.mode))
+    arrays = _OPEN.get(path)
+    if arrays is None:
+        root = zarr.open_group(path, mode="r+", zarr_format=3)
+        arrays = _OPEN[path] = {n: root[n] for n in names}
+    write_region(arrays, names, grid.chunk(k).region, values)
+    return checksum(values, names)
 
 
 def _json_attrs(attrs: Mapping[str, object]) -> dict[str, object]:

@@ -146,6 +146,11 @@ def register(parser: argparse.ArgumentParser) -> None:
         help="seconds a Dask cluster may have no worker or no scheduler before the sweep "
         "stops (default 60)",
     )  # fmt: skip
+    parser.add_argument(
+        "--write-on-workers", action="store_true",
+        help="workers write their chunks into the store (a filesystem they share with this "
+        "process); only checksums come back",
+    )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--json", action="store_true", help="print a JSON summary")
     parser.set_defaults(func=run)
@@ -267,6 +272,7 @@ def run(args: argparse.Namespace) -> int:
         progress=False if args.no_progress else None,
         max_points=max_points,
         cluster_timeout=timeout,
+        write_on_workers=args.write_on_workers,
         note=_note,
     )
     try:
