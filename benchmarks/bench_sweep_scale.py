@@ -10,6 +10,9 @@ throughput from 1 to 2 workers.
 2. ``--scaling-points`` points (default 1e5) on 1 worker, then on 2: the ratio of throughputs
    (the baseline, 1 worker, measured in the same run).
 
+With ``--write-on-workers`` the workers write their chunks (``write_on_workers=True``) and the
+driver's time per chunk is that of recording the checksum (``Store.commit``).
+
 The per-core rate of run 2's single worker is what ``docs/sweeps.md`` scales to a cluster.
 Run: ``.venv/bin/python benchmarks/bench_sweep_scale.py [--points N] [--scaling-points M]``.
 """
@@ -27,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from magswim.sweeps import executors as ex
+from magswim.sweeps import run as run_mod
 from magswim.sweeps import store as store_mod
 from magswim.sweeps import sweep
 
@@ -42,12 +46,24 @@ def timed_solve_chunk(grid, k, options):  # noqa: ANN001, ANN201
     return values
 
 
+def timed_solve_and_write(grid, k, options, path):  # noqa: ANN001, ANN201
+    t = time.perf_counter()
+    summary = _solve_write(grid, k, options, path)
+    summary["_seconds"] = time.perf_counter() - t
+    return summary
+
+
+_solve_write = ex.solve_and_write_chunk
+
+
 class WriteTimer:
-    def __init__(self) -> None:
+    def __init__(self, on_workers: bool = False) -> None:
+        self.on_workers = on_workers
         self.seconds = 0.0
         self.compute = 0.0
         self.chunks = 0
         self._write = store_mod.Store.write
+        self._commit = store_mod.Store.commit
 
     def __enter__(self) -> WriteTimer:
         timer = self
@@ -55,17 +71,35 @@ class WriteTimer:
         def write(self, k, values):  # noqa: ANN001, ANN202
             timer.compute += float(values["_seconds"][0])
             t = time.perf_counter()
-            timer._write(self, k, values)
+            timer._write(self, k, values)  # values, then its checksum (timer._commit)
             timer.seconds += time.perf_counter() - t
             timer.chunks += 1
 
+        def commit(self, k, value):  # noqa: ANN001, ANN202 - only a chunk a worker wrote
+            t = time.perf_counter()
+            timer._commit(self, k, value)
+            timer.seconds += time.perf_counter() - t
+            timer.chunks += 1
+
+        def add_summary(tally, summary):  # noqa: ANN001, ANN202
+            timer.compute += float(summary["_seconds"])
+            timer._add_summary(tally, summary)
+
+        self._add_summary = run_mod._Tally.add_summary
+        run_mod._Tally.add_summary = add_summary
         store_mod.Store.write = write
         ex.solve_chunk = timed_solve_chunk
+        ex.solve_and_write_chunk = timed_solve_and_write
+        if self.on_workers:  # the driver only records checksums
+            store_mod.Store.commit = commit
         return self
 
     def __exit__(self, *exc: object) -> None:
         store_mod.Store.write = self._write
+        store_mod.Store.commit = self._commit
+        run_mod._Tally.add_summary = self._add_summary
         ex.solve_chunk = _solve
+        ex.solve_and_write_chunk = _solve_write
 
 
 def axes(points: int) -> tuple[np.ndarray, np.ndarray]:
@@ -73,7 +107,9 @@ def axes(points: int) -> tuple[np.ndarray, np.ndarray]:
     return np.linspace(1.0, 20.0, n_alpha), np.geomspace(0.01, 100.0, points // n_alpha)
 
 
-def run(points: int, workers: int, out: Path, chunk_size: int) -> tuple[float, WriteTimer]:
+def run(
+    points: int, workers: int, out: Path, chunk_size: int, on_workers: bool = False
+) -> tuple[float, WriteTimer]:
     import distributed
 
     alpha, omega = axes(points)
@@ -82,12 +118,13 @@ def run(points: int, workers: int, out: Path, chunk_size: int) -> tuple[float, W
             n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
         ) as cluster,
         distributed.Client(cluster) as client,
-        WriteTimer() as timer,
+        WriteTimer(on_workers) as timer,
     ):
         client.run(lambda: __import__("magswim.sweeps.run"))  # imports outside the timing
         t = time.perf_counter()
         ds = sweep(alpha=alpha, beta=0.0, eps=0.4, omega=omega, out=out, client=client,
-                   chunk_size=chunk_size, progress=False, max_points=10**9)  # fmt: skip
+                   chunk_size=chunk_size, progress=False, max_points=10**9,
+                   write_on_workers=on_workers)  # fmt: skip
         wall = time.perf_counter() - t
         assert int(ds.attrs["points_computed"]) == alpha.size * omega.size
     return wall, timer
@@ -102,6 +139,7 @@ def main() -> None:
     p.add_argument("--points", type=int, default=1_000_000)
     p.add_argument("--scaling-points", type=int, default=100_000)
     p.add_argument("--chunk-size", type=int, default=1000)
+    p.add_argument("--write-on-workers", action="store_true")
     a = p.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="bench_sweep_"))
     try:
@@ -119,11 +157,12 @@ def main() -> None:
         print(f"throughput 2 workers / 1 worker: {rates[2] / rates[1]:.2f}x (target >= 1.8x)")
         # 1. the big one
         out = tmp / "big.zarr"
-        wall, timer = run(a.points, 2, out, a.chunk_size)
+        wall, timer = run(a.points, 2, out, a.chunk_size, a.write_on_workers)
+        who = "workers write their chunks" if a.write_on_workers else "the driver writes"
         rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         size = du(out)
-        print(f"{a.points:,} points on 2 workers: {wall:.1f} s ({a.points / wall:.0f} points/s), "
-              f"{timer.chunks} chunks")  # fmt: skip
+        print(f"{a.points:,} points on 2 workers ({who}): {wall:.1f} s "
+              f"({a.points / wall:.0f} points/s), {timer.chunks} chunks")  # fmt: skip
         print(f"driver peak RSS: {rss:.0f} MB (after imports: {rss0:.0f} MB; target < 500 MB)")
         print(f"driver write time {timer.seconds:.1f} s against worker compute "
               f"{timer.compute:.1f} s: {100 * timer.seconds / timer.compute:.2f} % "
