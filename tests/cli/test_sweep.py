@@ -118,3 +118,12 @@ def test_export_command(tmp_path, capsys):
         assert main(bad) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and word in err[0], err
+
+
+def test_json_carries_the_notes_and_keeps_stderr_empty(tmp_path, capsys):
+    argv = ["sweep", "--alpha", "1", "--omega", "1", "--workers", "400", "--json",
+            "--out", str(tmp_path / "x.zarr")]  # fmt: skip
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ""
+    assert "capped" in json.loads(captured.out)["notes"][0]

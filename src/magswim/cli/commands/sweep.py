@@ -152,7 +152,9 @@ def register(parser: argparse.ArgumentParser) -> None:
         "process); only checksums come back",
     )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
-    parser.add_argument("--json", action="store_true", help="print a JSON summary")
+    parser.add_argument(
+        "--json", action="store_true", help="print a JSON summary (notes in it, not on stderr)"
+    )
     parser.set_defaults(func=run)
 
 
@@ -273,7 +275,7 @@ def run(args: argparse.Namespace) -> int:
         max_points=max_points,
         cluster_timeout=timeout,
         write_on_workers=args.write_on_workers,
-        note=_note,
+        note=None if args.json else _note,  # with --json, the notes are in the summary
     )
     try:
         if args.device is not None:
@@ -333,6 +335,7 @@ def _report(args: argparse.Namespace, res) -> int:  # noqa: ANN001
         "X_norm_min": res.X_norm_min,
         "X_norm_max": res.X_norm_max,
         "chunks_recomputed": len(res.chunks_recomputed),
+        "notes": res.notes,
     }
     if args.json:
         print_json(summary)
