@@ -364,13 +364,13 @@ def run_sweep(
                     bar.close()
         except _Stop:
             runner.abort()
-            where = None if target.store is None else str(target.out)
+            where = None if target.store is None else str(target.store)
             raise SweepInterrupted(
                 sig.signum or signal.SIGINT, tally.done, grid.size, where
             ) from None
         except ex.ClusterLostError as exc:
             runner.abort()
-            where = "memory" if target.store is None else str(target.out)
+            where = "memory" if target.store is None else str(target.store)
             raise ex.ClusterLostError(
                 f"{exc}: {tally.done:,} of {grid.size:,} points saved in {where}; "
                 "rerun with --resume (resume=True) when the cluster is back"
@@ -391,6 +391,8 @@ def run_sweep(
                 with sig.shield():
                     write_netcdf(store, target.nc)
                     shutil.rmtree(store.path, ignore_errors=True)
+            except _Stop:
+                pass  # a signal during the export: it finished first, and the sweep is done
             finally:
                 store.close()
             ds = open_sweep(target.nc, sweep_id=sid)
