@@ -61,3 +61,8 @@ def test_chunk_shape_keeps_trailing_axes_whole():
 def test_axes_must_increase(bad):
     with pytest.raises(ParameterError, match="increasing"):
         Grid.build("dimensionless", dict(AXES, alpha=bad))
+
+
+def test_a_chunk_size_above_the_grid_is_the_grid():
+    g = Grid.build("dimensionless", AXES, 10**40)  # e.g. --chunk-size 1010...10
+    assert g.chunk_size == g.size == 42 and g.n_chunks == 1

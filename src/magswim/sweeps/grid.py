@@ -131,7 +131,8 @@ class Grid:
         if mode == "physical" and np.any(coords["h2"] <= 0):
             raise ParameterError("h2", values["h2"], "all > 0 (t_m = 4 c_t l^3/(3 b_x h2) > 0)")
         chunk_size = check.integer("chunk_size", chunk_size, minimum=1)
-        return cls(mode, coords, int(chunk_size))
+        size = math.prod(int(v.size) for v in coords.values())
+        return cls(mode, coords, int(min(chunk_size, size)))  # more than the grid is the grid
 
     @property
     def axes(self) -> tuple[str, ...]:
