@@ -16,6 +16,7 @@ import numpy as np
 from magswim import _validation as check
 from magswim.errors import MagswimError, ParameterError
 from magswim.model.chain import ChainModel
+from magswim.parameters.field import FourierField
 from magswim.solvers.periodic import periodic_orbit
 
 #: Status code of a point the solver raised an error for on its own (e.g. a value outside the
@@ -38,7 +39,46 @@ class ClusterLostError(MagswimError):
     """The Dask cluster lost all its workers or its scheduler for longer than the timeout."""
 
 
+def waveform_shape(field: object) -> dict[str, object]:
+    """The shape of a field waveform for a sweep: the coefficients of a
+    :class:`~magswim.parameters.field.FourierField` divided by the equivalent amplitude of its
+    ``b_y`` oscillation, ``sqrt(sum_n (by_cos_n^2 + by_sin_n^2))`` (``eps`` for the paper's
+    field, ``b_y/b_x`` of a device file with a waveform). The sweep's ``eps`` axis scales the
+    whole oscillating part back (so ``eps`` keeps its meaning, the amplitude of ``b_y``), its
+    ``omega`` axis is the fundamental; the field's own ``b_x`` and ``omega`` are not used.
+    JSON-serialisable, so it is part of the sweep's identity (``--resume`` refuses another)."""
+    if not isinstance(field, FourierField) or field.batch_shape:
+        raise ParameterError("waveform", field, "one magswim FourierField (not a batch)")
+    amp = float(np.sqrt(np.sum(np.square(field.by_cos)) + np.sum(np.square(field.by_sin))))
+    if not amp > 0:
+        raise ParameterError("waveform", field, "a waveform whose b_y oscillates (eps > 0)")
+    shape: dict[str, object] = {"bx_mean": float(field.bx_mean), "by_mean": float(field.by_mean)}
+    for name in FourierField._names:
+        shape[name] = [float(c) / amp for c in np.asarray(getattr(field, name))]
+    return shape
+
+
+def _model(alpha, beta, eps, omega, drag_ratio: float, wave) -> ChainModel:  # noqa: ANN001
+    """The batched two-link model of a chunk: the paper's field, or ``wave`` (a
+    :func:`waveform_shape`) scaled by ``eps`` at the fundamental ``omega``."""
+    if wave is None:
+        return ChainModel.dimensionless(
+            alpha=alpha, beta=beta, eps=eps, omega=omega, drag_ratio=drag_ratio
+        )
+    e = np.asarray(eps, dtype=float)[:, None]
+    field = FourierField(
+        1.0,
+        omega,
+        bx_mean=wave["bx_mean"],
+        by_mean=wave["by_mean"],
+        **{k: e * np.asarray(wave[k], dtype=float) for k in FourierField._names},
+    )
+    return ChainModel.dimensionless(alpha=alpha, beta=beta, field=field, drag_ratio=drag_ratio)
+
+
 def _solve_batch(alpha, beta, eps, omega, drag_ratio, options) -> dict[str, np.ndarray]:  # noqa: ANN001
+    options = dict(options)
+    wave = options.pop("waveform", None)
     n = np.size(alpha)
     out = {
         "X": np.full(n, np.nan),
@@ -49,9 +89,7 @@ def _solve_batch(alpha, beta, eps, omega, drag_ratio, options) -> dict[str, np.n
     }
     for dr in np.unique(drag_ratio):
         sel = np.flatnonzero(drag_ratio == dr)
-        model = ChainModel.dimensionless(
-            alpha=alpha[sel], beta=beta[sel], eps=eps[sel], omega=omega[sel], drag_ratio=float(dr)
-        )
+        model = _model(alpha[sel], beta[sel], eps[sel], omega[sel], float(dr), wave)
         orb = periodic_orbit(model, **options)  # type: ignore[arg-type]
         out["X"][sel] = orb.X
         out["V"][sel] = orb.V
@@ -107,7 +145,7 @@ def solve_chunk(grid, k: int, options: Mapping[str, object]) -> dict[str, np.nda
     dimless = grid.points(chunk.start, chunk.stop)
     keys = ("alpha", "beta", "eps", "omega", "drag_ratio")
     res = solve_points(*(dimless[key] for key in keys), options)
-    return chunk_values(grid, chunk, dimless, res)
+    return chunk_values(grid, chunk, dimless, res, waveform=options.get("waveform"))
 
 
 def solve_and_write_chunk(grid, k: int, options: Mapping[str, object], path: str) -> dict:  # noqa: ANN001

@@ -179,6 +179,7 @@ def sweep(
     max_points: int = MAX_POINTS,
     cluster_timeout: float = ex.CLUSTER_TIMEOUT_S,
     write_on_workers: bool = False,
+    waveform: object = None,
 ) -> xr.Dataset:
     """Exact ``X`` and ``V`` on a parameter grid, beside the leading order (paper, eq. 8).
 
@@ -231,6 +232,12 @@ def sweep(
         cluster's parallel filesystem): the sweep process then neither holds nor writes
         results, which is what lets a large cluster run at full speed. Off by default (the
         calling process writes every chunk).
+    waveform
+        A :class:`~magswim.parameters.field.FourierField` whose *shape* replaces the paper's
+        sinusoid: every point is driven by it scaled so that the equivalent amplitude of
+        ``b_y`` (the root of the sum of its squared coefficients) is the point's ``eps``, at
+        the fundamental ``omega``; the leading-order variables are then that waveform's (each
+        harmonic of ``b_y`` gives eq. (8) at ``n omega``). Recorded in the sweep's identity.
 
     Returns
     -------
@@ -280,12 +287,17 @@ def run_sweep(
     max_points: int = MAX_POINTS,
     cluster_timeout: float = ex.CLUSTER_TIMEOUT_S,
     write_on_workers: bool = False,
+    waveform: object = None,
     note: Callable[[str], None] | None = None,
 ) -> SweepResult:
     """:func:`sweep`, returning a :class:`SweepResult` (the dataset and a summary); ``note``
     is called with each note as soon as it is known (the estimate before any work starts)."""
     t0 = time.perf_counter()
     options = dict(solver_options or {})
+    if "waveform" in options:
+        raise ParameterError("solver_options", "waveform", "no 'waveform' key (use waveform=)")
+    if waveform is not None:
+        options["waveform"] = ex.waveform_shape(waveform)
     mode, values = _axes(alpha, beta, eps, omega, drag_ratio, physical)
     grid = Grid.build(mode, values, chunk_size)
     max_points = int(check.integer("max_points", max_points, minimum=1))

@@ -140,17 +140,47 @@ def _leading_order_safe(alpha: np.ndarray, beta: np.ndarray, omega: np.ndarray):
         return xn, vn, st
 
 
+def _leading_order_waveform(
+    alpha: np.ndarray, beta: np.ndarray, omega: np.ndarray, waveform: Mapping[str, object]
+):
+    """Leading order in a waveform of unit equivalent amplitude: each harmonic ``n`` of ``b_y``
+    contributes eq. (8) at ``n omega`` weighted by its squared amplitude, and ``b_x``'s
+    oscillation does not enter at this order (:mod:`magswim.theory.waveform`, derived there)."""
+    c = np.asarray(waveform["by_cos"], dtype=float)
+    s = np.asarray(waveform["by_sin"], dtype=float)
+    weight = c**2 + s**2
+    n = np.arange(1, weight.size + 1)
+    vn = np.zeros(np.shape(omega))
+    stable = None
+    for k, w in zip(n, weight, strict=True):
+        if w == 0:
+            continue
+        _, v_k, stable = _leading_order_safe(alpha, beta, omega * k)
+        vn = vn + w * v_k
+    if stable is None:  # no b_y oscillation: no drift at this order
+        _, _, stable = _leading_order_safe(alpha, beta, omega)
+        vn = np.where(stable == 1, 0.0, np.nan)
+    return vn * 2.0 * np.pi / omega, vn, stable
+
+
 def chunk_values(
-    grid: Grid, chunk: Chunk, dimless: Mapping[str, np.ndarray], res: Mapping[str, np.ndarray]
+    grid: Grid,
+    chunk: Chunk,
+    dimless: Mapping[str, np.ndarray],
+    res: Mapping[str, np.ndarray],
+    *,
+    waveform: Mapping[str, object] | None = None,
 ) -> dict[str, np.ndarray]:
     """Every stored variable of one chunk (arrays of the chunk's region shape, stored dtypes)
-    from its dimensionless inputs ``dimless`` and the solver results ``res``."""
+    from its dimensionless inputs ``dimless`` and the solver results ``res``; with a
+    ``waveform`` (:func:`~magswim.sweeps.executors.waveform_shape`) the leading order is that
+    waveform's."""
     eps = np.asarray(dimless["eps"], dtype=float)
-    xn, vn, stable = _leading_order_safe(
-        np.asarray(dimless["alpha"], dtype=float),
-        np.asarray(dimless["beta"], dtype=float),
-        np.asarray(dimless["omega"], dtype=float),
-    )
+    args = [np.asarray(dimless[k], dtype=float) for k in ("alpha", "beta", "omega")]
+    if waveform is None:
+        xn, vn, stable = _leading_order_safe(*args)
+    else:
+        xn, vn, stable = _leading_order_waveform(*args, waveform)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         e2 = np.where(eps > 0, eps, 1.0) ** 2
         vals = {

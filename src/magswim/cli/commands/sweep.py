@@ -171,8 +171,9 @@ DEVICE_AXES = {
 }
 
 
-def _device_axes(args: argparse.Namespace) -> dict[str, object]:
-    """The physical axes of a device sweep: the device's values, the varied ranges, omega."""
+def _device_axes(args: argparse.Namespace) -> tuple[dict[str, object], object]:
+    """The physical axes of a device sweep (the device's values, the varied ranges, omega) and
+    the device's field waveform (``None`` for the paper's sinusoid)."""
     from magswim.cli.commands._device import assignments, frequency_range, si_value, value_range
     from magswim.parameters.device import load_device
 
@@ -220,7 +221,9 @@ def _device_axes(args: argparse.Namespace) -> dict[str, object]:
                 "--vary", path, "field.b_y (vary b_y: eps = b_y/b_x at the file's b_x)"
             )
         axes[DEVICE_AXES[path]] = vals
-    return axes
+    # a device file with a waveform drives every point with that waveform's shape
+    waveform = d.fourier_field(1.0) if d.field.has_waveform else None  # its shape only
+    return axes, waveform
 
 
 def _note(text: str) -> None:
@@ -279,7 +282,8 @@ def run(args: argparse.Namespace) -> int:
     )
     try:
         if args.device is not None:
-            return _report(args, run_sweep(physical=_device_axes(args), **common))
+            axes, waveform = _device_axes(args)
+            return _report(args, run_sweep(physical=axes, waveform=waveform, **common))
         sizes = [range_size(getattr(args, name)) for name in ("alpha", "beta", "eps", "omega",
                                                               "drag_ratio")]  # fmt: skip
         if all(n is not None and n > 0 for n in sizes):  # refuse before making the values
