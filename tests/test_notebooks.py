@@ -24,7 +24,7 @@ CELL_TIMEOUT_S = 120
 def test_the_notebooks_exist() -> None:
     names = {p.stem for p in NOTEBOOKS}
     assert {"getting-started", "device-in-physical-units", "fitting-measured-data",
-            "designing-a-device"} <= names  # fmt: skip
+            "designing-a-device", "optimal-waveforms"} <= names  # fmt: skip
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
