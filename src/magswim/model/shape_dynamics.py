@@ -24,6 +24,15 @@ from magswim.model import equations as eq
 from magswim.model.chain import ChainModel
 from magswim.parameters.field import FourierField, OscillatingField
 
+#: Geometry evaluations with at most this many nodes (points times phases) take ``dS/dphi`` by
+#: a complex step rather than the closed form (:meth:`TwoLinkShapeDynamics._geometry`): fewer
+#: NumPy calls (what a small batch costs), more arithmetic (what a large one costs).
+COMPLEX_STEP_MAX_NODES = 256
+
+#: The complex step ``h`` in ``phi`` [rad]: its square (``1e-200``) vanishes beside every real
+#: part, and ``h`` times the derivatives stays far above the underflow threshold.
+COMPLEX_STEP = 1e-100
+
 
 class TwoLinkShapeDynamics:
     """Closed-form shape dynamics of the two-link swimmer in ``B = b_x (1, eps sin(omega t))``.
@@ -76,8 +85,8 @@ class TwoLinkShapeDynamics:
         """:meth:`field_at`, with ``b_x`` a (P, 1) column for the paper's field (broadcast by
         the arithmetic that uses it)."""
         if self.wave is None:
-            p = self._cols()
-            return p["b_x"], (p["b_x"] * p["eps"]) * np.sin(s)
+            k = self._consts_for(s.shape)
+            return k["b_x"], k["bxe"] * np.sin(s)
         return self.field_at(s)
 
     def mean_field(self) -> tuple[np.ndarray, np.ndarray]:
@@ -91,11 +100,29 @@ class TwoLinkShapeDynamics:
 
         With ``derivative``, also ``dS/dphi`` (``dtt, dtp, dpp``): the resistance matrix depends
         on ``phi`` only, and ``S' = Raa' - (Rpa'^T W + W^T Rpa') + W^T Rpp' W`` (from
-        ``d(Rpp^-1) = -Rpp^-1 Rpp' Rpp^-1``), each entry differentiated in closed form below."""
-        k = self._consts()
+        ``d(Rpp^-1) = -Rpp^-1 Rpp' Rpp^-1``), each entry differentiated in closed form
+        (:meth:`_geometry_derivative`). For at most :data:`COMPLEX_STEP_MAX_NODES` real nodes
+        ``S'`` is taken instead by a complex step through the same formulas as ``S``
+        (:meth:`_geometry_complex_step`): exact to rounding as well, and about half the NumPy
+        calls, which is what a small batch costs (its arithmetic is negligible)."""
+        th, ph = a[..., 0], a[..., 1]
+        # contiguous results (an operation on a strided view costs more than the trig call)
+        cth, sth, c, sn = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+        if derivative and c.size <= COMPLEX_STEP_MAX_NODES and not np.iscomplexobj(a):
+            return self._geometry_complex_step(cth, sth, c, sn)
+        k = self._consts_for(c.shape)
+        stt, stp, spp, wxt, wxp, wyt, wyp = self._schur(c, sn, k)
+        out = (stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn)
+        if not derivative:
+            return out
+        return out + self._geometry_derivative(c, sn, wxt, wxp, wyt, wyp, k)
+
+    @staticmethod
+    def _schur(c: np.ndarray, sn: np.ndarray, k: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+        """``S`` (``stt, stp, spp``) and ``W`` (``wxt, wxp, wyt, wyp``) from ``cos, sin`` of
+        ``phi`` (real, or complex for a complex step) and the constants ``k`` of
+        :meth:`_consts_for`."""
         wt, wn, h, hl1 = k["wt"], k["wn"], k["h"], k["hl1"]
-        cos_a, sin_a = np.cos(a), np.sin(a)
-        c, sn = cos_a[..., 1], sin_a[..., 1]
         # link-2 rows: axial a2 = (c, sn | l1 sn/2, 0), normal b2 = (-sn, c | q, l2/2)
         q = hl1 * c + h
         a2t = hl1 * sn
@@ -105,7 +132,7 @@ class TwoLinkShapeDynamics:
         ryy = k["cnl1"] + wt * ss + wn * cc
         wt_a2t, wn_q = wt * a2t, wn * q
         rxt = c * wt_a2t - sn * wn_q
-        rxp = -k["wnh"] * sn
+        rxp = k["nwnh"] * sn
         ryt = sn * wt_a2t + c * wn_q
         ryp = k["wnh"] * c
         rtt = wt_a2t * a2t + wn_q * q + k["rtt0"]
@@ -120,9 +147,58 @@ class TwoLinkShapeDynamics:
         stt = rtt - (rxt * wxt + ryt * wyt)
         stp = rtp - (rxt * wxp + ryt * wyp)
         spp = rpp - (rxp * wxp + ryp * wyp)
-        out = (stt, stp, spp, wxt, wxp, wyt, wyp, cos_a[..., 0], sin_a[..., 0], c, sn)
-        if not derivative:
-            return out
+        return stt, stp, spp, wxt, wxp, wyt, wyp
+
+    def _geometry_complex_step(
+        self, cth: np.ndarray, sth: np.ndarray, c: np.ndarray, sn: np.ndarray
+    ) -> tuple[np.ndarray, ...]:
+        """:meth:`_geometry` with the derivative by a complex step in ``phi``: ``cos, sin`` of
+        ``phi + i h`` to first order (``c - i h sn``, ``sn + i h c``; the ``O(h^2)`` terms are
+        below ``1e-200``), so the imaginary part of each entry is ``h`` times its derivative
+        and the real part is the real computation (the ``h^2`` cross terms vanish beside it)."""
+        ih = 1j * COMPLEX_STEP
+        g = self._schur(c - ih * sn, sn + ih * c, self._consts_for(c.shape, complex))
+        stt, stp, spp = g[0], g[1], g[2]
+        inv_h = 1.0 / COMPLEX_STEP
+        # contiguous real parts: an operation on a strided view costs more than the copy
+        real = np.ascontiguousarray
+        return (
+            real(stt.real),
+            real(stp.real),
+            real(spp.real),
+            real(g[3].real),
+            real(g[4].real),
+            real(g[5].real),
+            real(g[6].real),
+            cth,
+            sth,
+            c,
+            sn,
+            stt.imag * inv_h,
+            stp.imag * inv_h,
+            spp.imag * inv_h,
+        )
+
+    def _geometry_derivative(
+        self,
+        c: np.ndarray,
+        sn: np.ndarray,
+        wxt: np.ndarray,
+        wxp: np.ndarray,
+        wyt: np.ndarray,
+        wyp: np.ndarray,
+        k: dict[str, np.ndarray],
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``dS/dphi`` (``d_tt, d_tp, d_pp``) in closed form from ``cos, sin`` of ``phi``,
+        ``W`` and the constants ``k`` of :meth:`_consts_for`: ``S' = Raa' - (Rpa'^T W + W^T
+        Rpa') + W^T Rpp' W``."""
+        wt, wn, h, hl1 = k["wt"], k["wn"], k["h"], k["hl1"]
+        q = hl1 * c + h
+        a2t = hl1 * sn
+        cc, ss, cs = c * c, sn * sn, c * sn
+        wt_a2t, wn_q = wt * a2t, wn * q
+        rxp = k["nwnh"] * sn
+        ryp = k["wnh"] * c
         # d/dphi of every entry (c' = -sn, sn' = c)
         dq = -a2t
         da2t = hl1 * c
@@ -142,7 +218,7 @@ class TwoLinkShapeDynamics:
         d_tt = dtt - 2.0 * (dxt * wxt + dyt * wyt) + qtt
         d_tp = dtp - (dxt * wxp + dyt * wyp + wxt * dxp + wyt * dyp) + qtp
         d_pp = -2.0 * (dxp * wxp + dyp * wyp) + qpp
-        return out + (d_tt, d_tp, d_pp)
+        return d_tt, d_tp, d_pp
 
     def _consts(self) -> dict[str, np.ndarray]:
         """Parameter combinations of :meth:`_geometry`, (P, 1) columns (cached)."""
@@ -166,7 +242,33 @@ class TwoLinkShapeDynamics:
                 rtp0=rot * l2**3,
                 rpp=wn * h * h + rot * l2**3,
             )
+            k["nwnh"] = -k["wnh"]
+            for name in ("h1", "h2", "k", "b_x"):
+                k[name] = p[name]
+            k["bxe"] = p["b_x"] * p["eps"]
+            k["nh1"], k["nh2"] = -p["h1"], -p["h2"]
             self._consts_cache = k
+        return k
+
+    def _consts_for(self, shape: tuple[int, ...], dtype: type = float) -> dict[str, np.ndarray]:
+        """:meth:`_consts` for arrays of ``shape`` (P, M): for at most
+        :data:`COMPLEX_STEP_MAX_NODES` nodes materialised to that shape and ``dtype`` (cached):
+        a same-shape, same-type operation on a small array costs half a broadcasting or mixed
+        real-complex one, which is all a small batch costs; otherwise the (P, 1) columns."""
+        if len(shape) != 2 or shape[0] != self.size or shape[0] * shape[1] > COMPLEX_STEP_MAX_NODES:
+            return self._consts()
+        cache = self.__dict__.setdefault("_full_cache", {})
+        key = (shape, dtype)
+        k = cache.get(key)
+        if k is None:
+            base = self._consts()
+            stack = self.__dict__.get("_consts_stack")
+            if stack is None:
+                stack = self._consts_stack = np.stack([v[:, 0] for v in base.values()])
+            full = np.empty((len(base),) + shape, dtype=dtype)
+            full[...] = stack[:, :, None]  # one copy for all of them
+            k = dict(zip(base, full, strict=True))
+            cache[key] = k
         return k
 
     def _cols(self) -> dict[str, np.ndarray]:
@@ -203,14 +305,27 @@ class TwoLinkShapeDynamics:
         differentiation."""
         return self._rates(a, *self._field(s), jacobian=True)[:4]
 
-    def _evaluate_all(self, s: np.ndarray, a: np.ndarray) -> tuple:
-        """:meth:`evaluate_jacobian` and the geometry (for :meth:`gain_from_geometry`)."""
-        return self._rates(a, *self._field(s), jacobian=True)
+    def _evaluate_all(self, s: np.ndarray, a: np.ndarray, velocities: bool = True) -> tuple:
+        """:meth:`evaluate_jacobian` and the geometry (for :meth:`gain_from_geometry`);
+        ``velocities=False`` gives ``None`` for ``xdot, ydot``."""
+        return self._rates(a, *self._field(s), jacobian=True, velocities=velocities)
 
-    def _rates(self, a: np.ndarray, bx: np.ndarray, by: np.ndarray, *, jacobian: bool):  # noqa: ANN202
-        p = self._cols()
+    def _rates(  # noqa: ANN202
+        self,
+        a: np.ndarray,
+        bx: np.ndarray,
+        by: np.ndarray,
+        *,
+        jacobian: bool,
+        velocities: bool = True,
+    ):
+        """``f, xdot, ydot`` (and with ``jacobian`` ``df/da`` and the geometry) in the field
+        ``bx, by``; ``velocities=False`` skips ``xdot, ydot`` (``None``: the Newton iteration and
+        the drift do not use them). The results are written into preallocated arrays (``out=``):
+        a small batch costs its NumPy calls, not its arithmetic."""
         g = self._geometry(a, derivative=jacobian)
         stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn = g[:11]
+        p = self._consts_for(cth.shape)
         ph = a[..., 1]
         bbx = cth * bx + sth * by  # field in link 1's body frame
         bby = cth * by - sth * bx
@@ -219,29 +334,32 @@ class TwoLinkShapeDynamics:
         f_th = h1 * bby + tau2
         f_ph = tau2 - k * ph
         inv_s = 1.0 / (stt * spp - stp * stp)
-        thd = (spp * f_th - stp * f_ph) * inv_s
-        phd = (stt * f_ph - stp * f_th) * inv_s
-        u = -(wxt * thd + wxp * phd)
-        v = -(wyt * thd + wyp * phd)
-        xd = cth * u - sth * v
-        yd = sth * u + cth * v
-        f = np.stack([thd, phd], axis=-1)
+        dtype = np.promote_types(np.promote_types(a.dtype, np.asarray(bx).dtype), np.float64)
+        f = np.empty(inv_s.shape + (2,), dtype)
+        thd = np.multiply(spp * f_th - stp * f_ph, inv_s, out=f[..., 0])
+        phd = np.multiply(stt * f_ph - stp * f_th, inv_s, out=f[..., 1])
+        xd = yd = None
+        if velocities:
+            u = -(wxt * thd + wxp * phd)
+            v = -(wyt * thd + wyp * phd)
+            xd = cth * u - sth * v
+            yd = sth * u + cth * v
         if not jacobian:
             return f, xd, yd, g
         d_tt, d_tp, d_pp = g[11:]
         # dF/dtheta (d bbx/dtheta = bby, d bby/dtheta = -bbx) and dF/dphi
-        tau2_t = -h2 * (c * bbx + sn * bby)
-        ft_t = -h1 * bbx + tau2_t
+        tau2_t = p["nh2"] * (c * bbx + sn * bby)
+        ft_t = p["nh1"] * bbx + tau2_t
         fp_t = tau2_t
         tau2_p = tau2_t  # d tau2/dphi = h2 (-sn bby - c bbx): the same expression
         # right-hand sides of S df/dphi = dF/dphi - S' f
         gt = tau2_p - (d_tt * thd + d_tp * phd)
         gp = tau2_p - k - (d_tp * thd + d_pp * phd)
-        jac = np.empty(a.shape + (2,), dtype=np.result_type(a, bx, float))
-        jac[..., 0, 0] = (spp * ft_t - stp * fp_t) * inv_s
-        jac[..., 1, 0] = (stt * fp_t - stp * ft_t) * inv_s
-        jac[..., 0, 1] = (spp * gt - stp * gp) * inv_s
-        jac[..., 1, 1] = (stt * gp - stp * gt) * inv_s
+        jac = np.empty(f.shape + (2,), dtype=f.dtype)
+        np.multiply(spp * ft_t - stp * fp_t, inv_s, out=jac[..., 0, 0])
+        np.multiply(stt * fp_t - stp * ft_t, inv_s, out=jac[..., 1, 0])
+        np.multiply(spp * gt - stp * gp, inv_s, out=jac[..., 0, 1])
+        np.multiply(stt * gp - stp * gt, inv_s, out=jac[..., 1, 1])
         return f, xd, yd, jac, g
 
     def lab_velocity_gain(self, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -402,10 +520,13 @@ class GenericShapeDynamics:
         return qd[..., 2:], qd[..., 0], qd[..., 1]
 
 
-def shape_jacobian(dyn, s: np.ndarray, a: np.ndarray):  # noqa: ANN001, ANN201
+def shape_jacobian(dyn, s: np.ndarray, a: np.ndarray, *, velocities: bool = True):  # noqa: ANN001, ANN201
     """``f``, ``xdot``, ``ydot`` and the Jacobian ``df/da`` (P, M, n, n): exact (closed form)
-    for the two-link dynamics, forward differences for the generic core."""
+    for the two-link dynamics, forward differences for the generic core. With
+    ``velocities=False`` the two-link dynamics skips ``xdot, ydot`` (``None``)."""
     if isinstance(dyn, TwoLinkShapeDynamics):
+        if not velocities:
+            return dyn._rates(a, *dyn._field(s), jacobian=True, velocities=False)[:4]
         return dyn.evaluate_jacobian(s, a)
     f, xd, yd = dyn.evaluate(s, a)
     jac = jacobian(lambda z: dyn.evaluate(s, z)[0], a, scheme="forward", f0=f)

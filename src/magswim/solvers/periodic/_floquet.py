@@ -33,6 +33,8 @@ BLOCK = 1024
 
 def _by_modulus(mu: np.ndarray) -> np.ndarray:
     order = np.argsort(-np.abs(mu), axis=-1)
+    if mu.ndim == 2:  # fancy indexing: the same as take_along_axis, fewer calls
+        return mu[np.arange(mu.shape[0])[:, None], order]
     return np.take_along_axis(mu, order, axis=-1)
 
 
@@ -55,8 +57,10 @@ def hill_multipliers(big: np.ndarray, omega: np.ndarray, grid: Grid) -> np.ndarr
             lam[finite] = np.linalg.eigvals(-big[finite])
         centre = omega[:, None] if grid.symmetric else 0.0
         dist = np.abs(lam.imag - centre)
-        pick = np.argsort(np.nan_to_num(dist, nan=np.inf), axis=-1)[:, :n]
-        lam = np.take_along_axis(lam, pick, axis=-1)
+        if not np.isfinite(dist).all():
+            dist = np.nan_to_num(dist, nan=np.inf)
+        pick = np.argsort(dist, axis=-1)[:, :n]
+        lam = lam[np.arange(P)[:, None], pick]
         period = 2 * np.pi / omega[:, None]
         # exp(lambda T): the imaginary parts are 2 pi (k + phase), kept exactly by rint
         turns = lam.imag * period / (2 * np.pi)

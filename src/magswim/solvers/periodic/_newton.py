@@ -12,6 +12,7 @@ in blocks of ``BLOCK`` points.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
@@ -40,16 +41,19 @@ def linear_guess(
     m: int | Grid,
     a0_jac: np.ndarray,
     a_ref: np.ndarray | None = None,
+    *,
+    g_unit: np.ndarray | None = None,
 ) -> np.ndarray:
     """First-order (linear-response) orbit about the straight state ``a_ref`` (P, n; zeros by
     default): ``a_k = g_k/(i k omega - A)`` harmonic by harmonic, with ``A`` the Jacobian of the
     straight state and ``g(t) = f(t, a_ref)``. ``m`` is a :class:`Grid` or an odd number of
-    nodes over the period."""
+    nodes over the period. ``g_unit`` (P, n): the rates at ``a_ref`` in the unit field ``(0,
+    1)`` when already known (two-link, paper's field)."""
     grid = m if isinstance(m, Grid) else grid_for((m - 1) // 2, False)
     P, n = dyn.size, dyn.n
     ref = _ref(P, n, a_ref)
     if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None:
-        return _linear_guess_paper_field(dyn, grid, a0_jac, ref)
+        return _linear_guess_paper_field(dyn, grid, a0_jac, ref, g_unit)
     full = grid_for(grid.k, False)  # the forcing's harmonics over the whole period
     mf = full.m
     s = np.broadcast_to(full.s, (P, mf))
@@ -70,14 +74,20 @@ def linear_guess(
 
 
 def _linear_guess_paper_field(
-    dyn: TwoLinkShapeDynamics, grid: Grid, a0_jac: np.ndarray, ref: np.ndarray
+    dyn: TwoLinkShapeDynamics,
+    grid: Grid,
+    a0_jac: np.ndarray,
+    ref: np.ndarray,
+    g_unit: np.ndarray | None = None,
 ) -> np.ndarray:
     """:func:`linear_guess` in the paper's field, in closed form: the rates are linear in the
     field and vanish at the straight state in ``(b_x, 0)``, so ``f(t, a_ref) = b_x eps sin(s) g``
     with ``g = f(a_ref)`` in the unit field ``(0, 1)``, and the periodic response of ``da/dt = A a
     + b_x eps sin(s) g`` is ``b_x eps Im(c e^{is})``, ``(i omega - A) c = g``."""
     P, n = ref.shape
-    g = dyn._rates(ref[:, None, :], np.zeros((P, 1)), np.ones((P, 1)), jacobian=False)[0][:, 0]
+    g = g_unit
+    if g is None:
+        g = dyn._rates(ref[:, None, :], np.zeros((P, 1)), np.ones((P, 1)), jacobian=False)[0][:, 0]
     lhs = 1j * dyn.omega[:, None, None] * np.eye(n) - a0_jac
     try:
         c = np.linalg.solve(lhs, g[..., None].astype(complex))[..., 0]
@@ -157,6 +167,8 @@ def newton(
             sum(q[4] for q in parts),
         )
     op = operator_for(grid.k, grid.symmetric, n)
+    if P == 1:
+        return _newton_one(dyn, a, max_iter, tol, grid, op, ref)
     a = a.copy()
     status = np.full(P, SolverStatus.NOT_CONVERGED, dtype=object)
     if P == 0:
@@ -169,7 +181,7 @@ def newton(
     s = np.broadcast_to(grid.s, (P, m))
     prev = np.full(P, np.inf)  # the previous step (none yet)
     for it in range(1, max_iter + 1):
-        f, _, _, jac = shape_jacobian(sub, s, aa)
+        f, _, _, jac = shape_jacobian(sub, s, aa, velocities=False)
         nfev += active.size * m * (n + 1)
         om = sub.omega
         r = om[:, None, None] * (op.d @ (aa - rr[:, None, :])) - f
@@ -220,6 +232,78 @@ def newton(
             step, scale = step[keep], scale[keep]
         prev = np.where(scale == 1, step, np.inf)
     return a, status, iters, resid, nfev
+
+
+def _newton_one(  # noqa: ANN202
+    dyn,  # noqa: ANN001
+    a: np.ndarray,
+    max_iter: int,
+    tol: float,
+    grid: Grid,
+    op: _Operator,
+    ref: np.ndarray,
+):
+    """:func:`newton` for one point (``P = 1``): the same iteration, step for step, with its
+    bookkeeping (step sizes, the tests for convergence, divergence and non-finite values) on
+    Python floats instead of length-1 arrays, which cost a NumPy call each."""
+    _, m, n = a.shape
+    a = a.copy()
+    rr = ref[:, None, :]
+    s = grid.s[None, :]
+    om = dyn.omega
+    om3 = om[:, None, None]
+    status = SolverStatus.NOT_CONVERGED
+    resid = math.inf
+    prev = math.inf  # the previous step (none yet)
+    nfev = 0
+    it = 0
+    while it < max_iter:
+        it += 1
+        f, _, _, jac = shape_jacobian(dyn, s, a, velocities=False)
+        nfev += m * (n + 1)
+        r = om3 * (op.d @ (a - rr)) - f
+        resid = float(np.abs(r).max())
+        big = newton_matrix(op, om, jac)
+        rhs = r.transpose(0, 2, 1).reshape(1, n * m, 1)
+        # NaN or inf anywhere makes the sum non-finite
+        bad = not (math.isfinite(resid) and math.isfinite(float(jac.sum())))
+        if bad:
+            big[0] = np.eye(n * m)
+            rhs[:] = 0.0
+        try:
+            delta = np.linalg.solve(big, rhs)
+        except np.linalg.LinAlgError:
+            delta = np.zeros_like(rhs)
+            bad = True
+        delta = delta.reshape(1, n, m).transpose(0, 2, 1)
+        step = float(np.abs(delta).max())
+        if step > 1.0:  # trust region 1 rad
+            scale = 1.0 / max(step, 1e-300)
+            a = a - scale * delta
+        else:
+            scale = 1.0
+            a = a - delta
+        size = float(np.abs(a).max())
+        nonfinite = bad or not math.isfinite(size)
+        diverged = not nonfinite and size > DIVERGENCE_BOUND
+        # converged: as in newton()
+        amp = max(size, 1e-3)
+        st1 = min(step, 1.0)
+        left = st1 * (st1 / max(prev, 1e-300)) ** 2
+        small = (step <= tol * amp) or ((step <= QUADRATIC * amp) and (left <= tol * amp))
+        if nonfinite:
+            status = SolverStatus.NON_FINITE
+            break
+        if diverged:
+            status = SolverStatus.DIVERGED
+            break
+        if small and scale == 1.0:
+            status = SolverStatus.SUCCESS
+            break
+        prev = step if scale == 1.0 else math.inf
+    out = np.empty(1, dtype=object)
+    out[0] = status
+    return a, out, np.array([it]), np.array([resid]), nfev
 
 
 def continuation(

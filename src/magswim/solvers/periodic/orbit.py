@@ -137,6 +137,8 @@ class _Work:
     nfev: int = 0
     a_ref: np.ndarray = field(init=False)
     X_error: np.ndarray = field(init=False)
+    #: rates of the straight state in the unit field ``(0, 1)`` (P, n), when known
+    g_unit: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.status = np.full(self.P, SolverStatus.NOT_CONVERGED, dtype=object)
@@ -196,7 +198,26 @@ def _half_wave_symmetric(dyn) -> bool:  # noqa: ANN001
 
 def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
     """Linearise about the straight state: the unstable points (eq. 5 violated) and the
-    Jacobian ``A`` per point, which the linear-response guess uses."""
+    Jacobian ``A`` per point, which the linear-response guess uses.
+
+    Two-link swimmer in the paper's field: one evaluation at ``a = 0`` in the two fields
+    ``(b_x, 0)`` and ``(0, 1)`` gives both ``A`` and the unit-field rates ``g`` of the
+    linear-response guess (kept in ``work.g_unit``); where a point is not stable about
+    ``a = 0`` the general path below runs."""
+    if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None and np.all(dyn.p["b_x"] > 0):
+        P = work.P
+        bx = np.zeros((P, 2))
+        bx[:, 0] = dyn.p["b_x"]
+        by = np.zeros((P, 2))
+        by[:, 1] = 1.0
+        f, _, _, jac, _ = dyn._rates(
+            np.zeros((P, 2, 2)), bx, by, jacobian=True, velocities=False
+        )  # fmt: skip
+        a0_jac = jac[:, 0]
+        if np.all(linearly_stable(None, a0_jac)):  # type: ignore[arg-type]
+            work.g_unit = f[:, 1]
+            work.nfev += P * (work.n + 1)
+            return np.zeros(P, dtype=bool), a0_jac
     lin = straight_state_eigenvalues(dyn, eigenvalues=work.n != 2)
     if lin is not None:
         eigs, a0_jac = lin
@@ -286,7 +307,10 @@ def _solve_levels(
             elif li == 0 and guess is not None:  # warm-start coefficients (P, K' + 1, n)
                 parts.append(grid.nodes_from(guess[idx], work.a_ref[idx]))
             else:
-                parts.append(linear_guess(_subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx]))
+                g = None if work.g_unit is None else work.g_unit[idx]
+                parts.append(
+                    linear_guess(_subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx], g_unit=g)
+                )
         a0 = parts[0] if len(parts) == 1 else np.concatenate(parts)
         a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol, grid=grid, a_ref=ref)
         work.nfev += nf
@@ -348,9 +372,9 @@ def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray
     the mean over the half period is the mean over the period, and ``Y = 0`` exactly (``ydot``
     changes sign).
     """
-    s = np.broadcast_to(grid.s, (a.shape[0], grid.m))
+    s = grid.s[None, :] if a.shape[0] == 1 else np.broadcast_to(grid.s, (a.shape[0], grid.m))
     if isinstance(sub, TwoLinkShapeDynamics):
-        f, xd, yd, jac, geometry = sub._evaluate_all(s, a)
+        jac, geometry = sub._evaluate_all(s, a, velocities=False)[3:]
         adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
         gx, gy = sub.gain_from_geometry(geometry)
         if not grid.symmetric:  # G(a_ref) = 0 by the mirror symmetry of the straight state
@@ -419,13 +443,17 @@ def _drift_and_stability(  # noqa: ANN202
     for k, pts in by_level.items():
         pts_a = np.array(sorted(pts))
         grid = grid_for(k, work.symmetric)
-        a = np.stack([work.nodes[int(i)] for i in pts_a])
+        if pts_a.size == 1:
+            a = work.nodes[int(pts_a[0])][None]
+        else:
+            a = np.stack([work.nodes[int(i)] for i in pts_a])
         ref = work.a_ref[pts_a]
         sub = _subset(dyn, pts_a)
         Xp, Yp, scale, rounding, jac = _drift(sub, grid, a, ref, period[pts_a])
         X[pts_a], Y[pts_a] = Xp, Yp
         work.nfev += pts_a.size * grid.m * (n + 1)
-        err = np.nan_to_num(rounding, nan=np.inf)
+        finite_err = bool(np.isfinite(rounding).all())
+        err = rounding.copy() if finite_err else np.nan_to_num(rounding, nan=np.inf)
         check_pts = np.flatnonzero(np.abs(Xp) < CHECK_RATIO * scale)
         if check_pts.size:
             sub2 = sub.subset(check_pts)
@@ -445,7 +473,10 @@ def _drift_and_stability(  # noqa: ANN202
             err[check_pts] = np.maximum(err[check_pts], d)
         work.X_error[pts_a] = err
         inaccurate = ~(err <= np.maximum(X_RTOL * np.abs(Xp), X_ATOL * lscale[pts_a]))
-        coeffs[pts_a, : grid.k + 1] = np.stack([work.coefs[int(i)] for i in pts_a])
+        if pts_a.size == 1:
+            coeffs[pts_a, : grid.k + 1] = work.coefs[int(pts_a[0])]
+        else:
+            coeffs[pts_a, : grid.k + 1] = np.stack([work.coefs[int(i)] for i in pts_a])
         if floquet == "hill":
             gh = grid_for(hill_harmonics(grid.k), work.symmetric)
             jh = jac

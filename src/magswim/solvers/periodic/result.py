@@ -80,7 +80,7 @@ class PeriodicOrbit:
 
     @property
     def all_ok(self) -> bool:
-        return bool(np.all(self.success))
+        return all(s.ok for s in np.asarray(self.status, dtype=object).ravel())
 
     def summary(self) -> str:
         """One readable line: counts of each status, with their messages."""
