@@ -16,6 +16,8 @@ and ``(xdot, ydot)`` are slaved to it. An evaluator gives ``f`` and the lab velo
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from magswim._numerics import jacobian
@@ -57,9 +59,12 @@ class TwoLinkShapeDynamics:
     names = ("l1", "l2", "c_t", "c_n", "h1", "h2", "k", "b_x", "eps", "omega")
 
     def __init__(self, wave: dict[str, np.ndarray] | None = None, **params: np.ndarray) -> None:
-        arrs = np.broadcast_arrays(
-            *[np.asarray(params[k], dtype=float).ravel() for k in self.names]
-        )
+        vals = [params[k] for k in self.names]
+        if all(isinstance(v, (float, int)) or getattr(v, "ndim", 1) == 0 for v in vals):
+            # one point: one array
+            arrs = list(np.array(vals, dtype=float).reshape(len(vals), 1))
+        else:
+            arrs = np.broadcast_arrays(*[np.asarray(v, dtype=float).ravel() for v in vals])
         self.p = dict(zip(self.names, arrs, strict=True))
         self.omega = self.p["omega"]
         self.size = self.omega.size
@@ -221,14 +226,16 @@ class TwoLinkShapeDynamics:
         return d_tt, d_tp, d_pp
 
     def _consts(self) -> dict[str, np.ndarray]:
-        """Parameter combinations of :meth:`_geometry`, (P, 1) columns (cached)."""
+        """Parameter combinations of :meth:`_geometry` and :meth:`_rates`, (P, 1) columns
+        (cached), the rows of one (C, P, 1) array. One point computes them on Python floats (a
+        NumPy call each would cost more than the arithmetic)."""
         k = self.__dict__.get("_consts_cache")
         if k is None:
-            p = self._cols()
+            p = {n: float(v[0]) for n, v in self.p.items()} if self.size == 1 else self.p
             l1, l2, ct, cn = p["l1"], p["l2"], p["c_t"], p["c_n"]
             wt, wn, h = ct * l2, cn * l2, 0.5 * l2
             rot = cn / 12.0
-            k = dict(
+            vals = dict(
                 l1=l1,
                 wt=wt,
                 wn=wn,
@@ -241,13 +248,21 @@ class TwoLinkShapeDynamics:
                 rtt0=rot * (l1**3 + l2**3),
                 rtp0=rot * l2**3,
                 rpp=wn * h * h + rot * l2**3,
+                nwnh=-(wn * h),
+                h1=p["h1"],
+                h2=p["h2"],
+                k=p["k"],
+                b_x=p["b_x"],
+                bxe=p["b_x"] * p["eps"],
+                nh1=-p["h1"],
+                nh2=-p["h2"],
             )
-            k["nwnh"] = -k["wnh"]
-            for name in ("h1", "h2", "k", "b_x"):
-                k[name] = p[name]
-            k["bxe"] = p["b_x"] * p["eps"]
-            k["nh1"], k["nh2"] = -p["h1"], -p["h2"]
-            self._consts_cache = k
+            if self.size == 1:
+                stack = np.array(list(vals.values())).reshape(len(vals), 1)
+            else:
+                stack = np.stack([np.broadcast_to(v, (self.size,)) for v in vals.values()])
+            self._consts_stack = stack  # (C, P)
+            k = self._consts_cache = dict(zip(vals, stack[:, :, None], strict=True))
         return k
 
     def _consts_for(self, shape: tuple[int, ...], dtype: type = float) -> dict[str, np.ndarray]:
@@ -262,9 +277,7 @@ class TwoLinkShapeDynamics:
         k = cache.get(key)
         if k is None:
             base = self._consts()
-            stack = self.__dict__.get("_consts_stack")
-            if stack is None:
-                stack = self._consts_stack = np.stack([v[:, 0] for v in base.values()])
+            stack = self._consts_stack
             full = np.empty((len(base),) + shape, dtype=dtype)
             full[...] = stack[:, :, None]  # one copy for all of them
             k = dict(zip(base, full, strict=True))
@@ -636,6 +649,15 @@ def linearly_stable(eigs: np.ndarray, jac: np.ndarray) -> np.ndarray:
     a stiff but stable one (``alpha = 1e12``) is not put outside. More coordinates: every
     eigenvalue has ``Re < -1e-12 max(|lambda|, 1)``.
     """
+    if jac.shape[0] == 1 and jac.shape[-1] == 2:  # one point: the same tests on floats
+        (j00, j01), (j10, j11) = jac[0].tolist()
+        if not all(math.isfinite(x) for x in (j00, j01, j10, j11)):
+            return np.zeros(1, dtype=bool)
+        p1, p2 = j00 * j11, j01 * j10
+        ok = (-(j00 + j11) > 1e-12 * (abs(j00) + abs(j11))) and (
+            p1 - p2 > 1e-12 * (abs(p1) + abs(p2))
+        )
+        return np.array([ok])
     finite = np.all(np.isfinite(jac), axis=(1, 2))
     j = np.where(finite[:, None, None], jac, 0.0)
     if jac.shape[-1] == 2:

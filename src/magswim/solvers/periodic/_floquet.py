@@ -51,10 +51,13 @@ def hill_multipliers(big: np.ndarray, omega: np.ndarray, grid: Grid) -> np.ndarr
             ]
         )
     with np.errstate(all="ignore"):
-        lam = np.full((P, N), np.nan + 0j)
-        finite = np.all(np.isfinite(big), axis=(1, 2))
-        if np.any(finite):
-            lam[finite] = np.linalg.eigvals(-big[finite])
+        if P == 1 and math.isfinite(float(big.sum())):  # one point: fewer calls
+            lam = np.linalg.eigvals(-big).astype(complex)
+        else:
+            lam = np.full((P, N), np.nan + 0j)
+            finite = np.all(np.isfinite(big), axis=(1, 2))
+            if np.any(finite):
+                lam[finite] = np.linalg.eigvals(-big[finite])
         centre = omega[:, None] if grid.symmetric else 0.0
         dist = np.abs(lam.imag - centre)
         if not np.isfinite(dist).all():

@@ -314,18 +314,22 @@ def _solve_levels(
         a0 = parts[0] if len(parts) == 1 else np.concatenate(parts)
         a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol, grid=grid, a_ref=ref)
         work.nfev += nf
-        if continuation and li == 0 and batched:
-            fail = np.flatnonzero(st != SolverStatus.SUCCESS)
+        ok = np.fromiter((x is SolverStatus.SUCCESS for x in st), bool, st.size)
+        if continuation and li == 0 and batched and not ok.all():
+            fail = np.flatnonzero(~ok)
             if fail.size:
                 a_c, st_c, it_c, rs_c, nf_c = eps_continuation(
                     sub.subset(fail), grid, a0_jac[todo[fail]], max_iter, newton_tol, ref[fail]
                 )
                 work.nfev += nf_c
                 a[fail], st[fail], it[fail], rs[fail] = a_c, st_c, it_c, rs_c
-        ok = st == SolverStatus.SUCCESS
+                ok = np.fromiter((x is SolverStatus.SUCCESS for x in st), bool, st.size)
         coef = grid.coefficients(a, ref)
-        tl = np.full(todo.size, np.inf)
-        tl[ok] = grid.tail_of(coef[ok])
+        if ok.all():
+            tl = grid.tail_of(coef)
+        else:
+            tl = np.full(todo.size, np.inf)
+            tl[ok] = grid.tail_of(coef[ok])
         last = li == len(levels) - 1
         accept = ok & ((tl <= tail_tol) | last)
         idx = todo[accept]
@@ -376,6 +380,15 @@ def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray
     if isinstance(sub, TwoLinkShapeDynamics):
         jac, geometry = sub._evaluate_all(s, a, velocities=False)[3:]
         adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
+        if grid.symmetric:  # G(a_ref) = 0 and Y = 0: X alone, component by component
+            _, _, _, wxt, wxp, wyt, wyp, cth, sth = geometry[:9]
+            gx0, gx1 = sth * wyt - cth * wxt, sth * wyp - cth * wxp
+            ad0, ad1 = adot[..., 0], adot[..., 1]
+            xd = gx0 * ad0 + gx1 * ad1
+            X = period * np.mean(xd, axis=1)
+            rounding = period * np.mean(np.abs(gx0) * np.abs(ad0) + np.abs(gx1) * np.abs(ad1), 1)
+            scale = period * np.mean(np.abs(xd), axis=1)
+            return X, np.zeros_like(X), scale, np.finfo(float).eps * rounding, jac
         gx, gy = sub.gain_from_geometry(geometry)
         if not grid.symmetric:  # G(a_ref) = 0 by the mirror symmetry of the straight state
             gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
