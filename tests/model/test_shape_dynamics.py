@@ -110,3 +110,60 @@ def test_analytic_jacobian_matches_complex_step():
             cs = dyn.evaluate(s, z)[0].imag / h
             # two exact derivatives of the same function: rounding of O(10) entries
             np.testing.assert_allclose(jac[..., j], cs, rtol=1e-12, atol=1e-12)
+
+
+def _random_two_link(rng: np.random.Generator, p: int) -> TwoLinkShapeDynamics:
+    return TwoLinkShapeDynamics(
+        l1=rng.uniform(0.5, 2, p),
+        l2=rng.uniform(0.5, 2, p),
+        c_t=rng.uniform(0.5, 2, p),
+        c_n=rng.uniform(0.5, 3, p),
+        h1=rng.uniform(-1, 1, p),
+        h2=rng.uniform(0.2, 1, p),
+        k=rng.uniform(-0.3, 1, p),
+        b_x=rng.uniform(0.5, 2, p),
+        eps=rng.uniform(0, 1, p),
+        omega=rng.uniform(0.1, 10, p),
+    )
+
+
+def test_complex_step_and_closed_form_schur_derivatives_agree(monkeypatch):
+    """Small batches take dS/dphi by a complex step, large ones in closed form: two exact
+    derivatives of the same Schur complement, equal to rounding; the rates themselves do not
+    depend on the path (the real parts of the complex step are the real computation)."""
+    from magswim.model import shape_dynamics as sd
+
+    rng = np.random.default_rng(5)
+    dyn = _random_two_link(rng, 5)
+    s = rng.uniform(0, 2 * np.pi, (5, 7))
+    a = rng.uniform(-2, 2, (5, 7, 2))
+    assert a[..., 0].size <= sd.COMPLEX_STEP_MAX_NODES  # this batch takes the complex step
+    g_cs = dyn._geometry(a, derivative=True)
+    f_cs, x_cs, y_cs, j_cs = dyn.evaluate_jacobian(s, a)
+    monkeypatch.setattr(sd, "COMPLEX_STEP_MAX_NODES", 0)
+    closed = _random_two_link(np.random.default_rng(5), 5)  # fresh caches
+    g_cf = closed._geometry(a, derivative=True)
+    f_cf, x_cf, y_cf, j_cf = closed.evaluate_jacobian(s, a)
+    for u, v in zip(g_cs[:11], g_cf[:11], strict=True):
+        np.testing.assert_allclose(u, v, rtol=1e-14, atol=1e-14)
+    for u, v in zip(g_cs[11:], g_cf[11:], strict=True):
+        # entries O(1-10): rounding of two formulas of ~20 terms
+        np.testing.assert_allclose(u, v, rtol=1e-12, atol=1e-12)
+    for u, v in zip((f_cs, x_cs, y_cs), (f_cf, x_cf, y_cf), strict=True):
+        np.testing.assert_allclose(u, v, rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(j_cs, j_cf, rtol=1e-12, atol=1e-12)
+
+
+def test_closed_form_straight_state_matches_the_rates():
+    """TwoLinkShapeDynamics.straight_state (closed form at a = 0) against the general rates and
+    their Jacobian evaluated at a = 0 in the fields (b_x, 0) and (0, 1), one point and a batch."""
+    from magswim.model.shape_dynamics import straight_state_jacobian
+
+    rng = np.random.default_rng(8)
+    for p in (1, 6):
+        dyn = _random_two_link(rng, p)
+        jac, g = dyn.straight_state()
+        ref = dyn._rates(np.zeros((p, 1, 2)), np.zeros((p, 1)), np.ones((p, 1)), jacobian=False)
+        # the same terms summed in another order: rounding
+        np.testing.assert_allclose(jac, straight_state_jacobian(dyn), rtol=1e-13, atol=1e-14)
+        np.testing.assert_allclose(g, ref[0][:, 0], rtol=1e-13, atol=1e-14)

@@ -312,3 +312,30 @@ def test_small_batches_start_at_sixteen_harmonics_and_agree_with_large_ones():
         one = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.2, eps=0.2, omega=omega[i]))
         assert one.n_harmonics >= 16
         assert one.X == pytest.approx(batch.X[i], rel=1e-11)
+
+
+def test_one_point_fast_paths_agree_with_the_batched_closed_form_path(monkeypatch):
+    """One point runs the scalar Newton bookkeeping, the complex-step ``dS/dphi``, constants on
+    floats and the closed-form straight state; a batch with the complex step switched off runs
+    the batched Newton, the closed-form ``dS/dphi`` and broadcast constants. Same equations at
+    the same ``K`` (a batch of at most ``SMALL_BATCH`` points starts at the same level): the
+    results differ by the rounding of the two derivative formulas in Newton's path, far below
+    the 1e-12 asked of X."""
+    from magswim.model import shape_dynamics as sd
+    from magswim.solvers.periodic.orbit import SMALL_BATCH
+
+    alpha = np.array([5.0, -2.7, 1.0, 0.0])[:SMALL_BATCH]
+    beta = np.array([0.0, 0.45, 0.0, 1 / 3])[:SMALL_BATCH]
+    omega = np.array([np.sqrt(5.0), 1.82, 0.1, 2.3])[:SMALL_BATCH]
+    one = [
+        periodic_orbit(ChainModel.dimensionless(alpha=a, beta=b, eps=0.4, omega=w))
+        for a, b, w in zip(alpha, beta, omega, strict=True)
+    ]
+    monkeypatch.setattr(sd, "COMPLEX_STEP_MAX_NODES", 0)
+    batch = periodic_orbit(ChainModel.dimensionless(alpha=alpha, beta=beta, eps=0.4, omega=omega))
+    assert batch.all_ok
+    for i, o in enumerate(one):
+        assert o.status is SolverStatus.SUCCESS
+        assert o.n_harmonics == batch.n_harmonics[i]
+        assert o.X == pytest.approx(batch.X[i], rel=1e-12)
+        np.testing.assert_allclose(o.floquet_multipliers, batch.floquet_multipliers[i], rtol=1e-11)

@@ -375,6 +375,46 @@ class TwoLinkShapeDynamics:
         np.multiply(stt * gp - stp * gt, inv_s, out=jac[..., 1, 1])
         return f, xd, yd, jac, g
 
+    def straight_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Jacobian ``df/da`` (P, 2, 2) at the straight state ``a = 0`` in the mean field
+        ``(b_x, 0)``, and the rates ``f`` (P, 2) there in the unit field ``(0, 1)``.
+
+        :meth:`_rates` at ``phi = theta = 0`` in closed form: link 2's rows are ``a2 = (1, 0 | 0,
+        0)`` and ``b2 = (0, 1 | q, l2/2)`` with ``q = (l1 + l2)/2``, so ``Rpp = diag(c_t l1 + c_t
+        l2, c_n l1 + c_n l2)`` and ``Rpa`` has only its ``y`` row ``(c_n l2 q, c_n l2^2/2)``; the
+        Schur complement is ``S = Raa - r r^T/R_yy`` (``r`` that row), and ``dS/dphi = 0`` (the
+        straight state is a mirror-symmetric point of the geometry). The field enters through
+        ``tau2 = h2 b_y`` (forces) and ``dtau2/dtheta = dtau2/dphi = -h2 b_x`` (Jacobian). The
+        tests check it against :meth:`_rates`."""
+        p = {n: float(v[0]) for n, v in self.p.items()} if self.size == 1 else self.p
+        l1, l2, ct, cn, h1, h2, k = (p[n] for n in ("l1", "l2", "c_t", "c_n", "h1", "h2", "k"))
+        wn, h = cn * l2, 0.5 * l2
+        rot = cn / 12.0
+        q = 0.5 * l1 + h
+        wnh = wn * h
+        ryy = cn * l1 + wn
+        ryt, ryp = wn * q, wnh
+        stt = wn * q * q + rot * (l1**3 + l2**3) - ryt * ryt / ryy
+        stp = wnh * q + rot * l2**3 - ryt * ryp / ryy
+        spp = wn * h * h + rot * l2**3 - ryp * ryp / ryy
+        inv_s = 1.0 / (stt * spp - stp * stp)
+        # unit field (0, 1): F = (h1 + h2, h2)
+        g0 = (spp * (h1 + h2) - stp * h2) * inv_s
+        g1 = (stt * h2 - stp * (h1 + h2)) * inv_s
+        # field (b_x, 0): F = 0, dF/dtheta = (-(h1 + h2) b_x, -h2 b_x), dF/dphi = (-h2 b_x,
+        # -h2 b_x - k)
+        bx = p["b_x"]
+        t = -h2 * bx
+        ft_t, gp = t - h1 * bx, t - k
+        j00 = (spp * ft_t - stp * t) * inv_s
+        j10 = (stt * t - stp * ft_t) * inv_s
+        j01 = (spp * t - stp * gp) * inv_s
+        j11 = (stt * gp - stp * t) * inv_s
+        if self.size == 1:
+            return np.array([[[j00, j01], [j10, j11]]]), np.array([[g0, g1]])
+        jac = np.stack([np.stack([j00, j01], axis=-1), np.stack([j10, j11], axis=-1)], axis=-2)
+        return jac, np.stack([g0, g1], axis=-1)
+
     def lab_velocity_gain(self, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``G_x, G_y`` (P, M, 2) with ``xdot = G_x(a) . adot``, ``ydot = G_y(a) . adot``.
 

@@ -200,22 +200,15 @@ def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa:
     """Linearise about the straight state: the unstable points (eq. 5 violated) and the
     Jacobian ``A`` per point, which the linear-response guess uses.
 
-    Two-link swimmer in the paper's field: one evaluation at ``a = 0`` in the two fields
-    ``(b_x, 0)`` and ``(0, 1)`` gives both ``A`` and the unit-field rates ``g`` of the
-    linear-response guess (kept in ``work.g_unit``); where a point is not stable about
+    Two-link swimmer in the paper's field: the closed form at ``a = 0``
+    (:meth:`TwoLinkShapeDynamics.straight_state`) gives both ``A`` and the unit-field rates ``g``
+    of the linear-response guess (kept in ``work.g_unit``); where a point is not stable about
     ``a = 0`` the general path below runs."""
     if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None and np.all(dyn.p["b_x"] > 0):
         P = work.P
-        bx = np.zeros((P, 2))
-        bx[:, 0] = dyn.p["b_x"]
-        by = np.zeros((P, 2))
-        by[:, 1] = 1.0
-        f, _, _, jac, _ = dyn._rates(
-            np.zeros((P, 2, 2)), bx, by, jacobian=True, velocities=False
-        )  # fmt: skip
-        a0_jac = jac[:, 0]
+        a0_jac, g_unit = dyn.straight_state()
         if np.all(linearly_stable(None, a0_jac)):  # type: ignore[arg-type]
-            work.g_unit = f[:, 1]
+            work.g_unit = g_unit
             work.nfev += P * (work.n + 1)
             return np.zeros(P, dtype=bool), a0_jac
     lin = straight_state_eigenvalues(dyn, eigenvalues=work.n != 2)
