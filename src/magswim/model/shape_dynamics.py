@@ -270,12 +270,14 @@ class TwoLinkShapeDynamics:
         :data:`COMPLEX_STEP_MAX_NODES` nodes materialised to that shape and ``dtype`` (cached):
         a same-shape, same-type operation on a small array costs half a broadcasting or mixed
         real-complex one, which is all a small batch costs; otherwise the (P, 1) columns."""
-        if len(shape) != 2 or shape[0] != self.size or shape[0] * shape[1] > COMPLEX_STEP_MAX_NODES:
-            return self._consts()
         cache = self.__dict__.setdefault("_full_cache", {})
         key = (shape, dtype)
         k = cache.get(key)
-        if k is None:
+        if k is None and (
+            len(shape) != 2 or shape[0] != self.size or shape[0] * shape[1] > COMPLEX_STEP_MAX_NODES
+        ):
+            k = cache[key] = self._consts()
+        elif k is None:
             base = self._consts()
             stack = self._consts_stack
             full = np.empty((len(base),) + shape, dtype=dtype)

@@ -88,14 +88,24 @@ def _linear_guess_paper_field(
     g = g_unit
     if g is None:
         g = dyn._rates(ref[:, None, :], np.zeros((P, 1)), np.ones((P, 1)), jacobian=False)[0][:, 0]
-    lhs = 1j * dyn.omega[:, None, None] * np.eye(n) - a0_jac
-    try:
-        c = np.linalg.solve(lhs, g[..., None].astype(complex))[..., 0]
-    except np.linalg.LinAlgError:
-        return np.broadcast_to(ref[:, None, :], (P, grid.m, n)).copy()
+    if P == 1 and n == 2:  # one point: Cramer's rule on Python complex numbers
+        (j00, j01), (j10, j11) = a0_jac[0].tolist()
+        g0, g1 = g[0].tolist()
+        iw = 1j * float(dyn.omega[0])
+        m00, m11 = iw - j00, iw - j11
+        det = m00 * m11 - j01 * j10
+        c0 = (m11 * g0 + j01 * g1) / det if det != 0 else 0j
+        c1 = (m00 * g1 + j10 * g0) / det if det != 0 else 0j
+        c = np.array([[c0, c1]])
+    else:
+        lhs = 1j * dyn.omega[:, None, None] * np.eye(n) - a0_jac
+        try:
+            c = np.linalg.solve(lhs, g[..., None].astype(complex))[..., 0]
+        except np.linalg.LinAlgError:
+            return np.broadcast_to(ref[:, None, :], (P, grid.m, n)).copy()
     c[~np.isfinite(c)] = 0.0
     amp = (dyn.p["b_x"] * dyn.p["eps"])[:, None, None]
-    sn, cs = np.sin(grid.s)[None, :, None], np.cos(grid.s)[None, :, None]
+    sn, cs = grid.sin_s[None, :, None], grid.cos_s[None, :, None]
     return ref[:, None, :] + amp * (c.real[:, None, :] * sn + c.imag[:, None, :] * cs)
 
 

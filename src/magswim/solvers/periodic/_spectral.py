@@ -88,6 +88,7 @@ class Grid:
             self.m = 2 * k + 1
             self.s = 2 * np.pi * np.arange(self.m) / self.m
             self.diff = fourier_diff_matrix(self.m)
+        self.sin_s, self.cos_s = np.sin(self.s), np.cos(self.s)
 
     def full_nodes(self, a: np.ndarray, a_ref: np.ndarray) -> np.ndarray:
         """Node values over the whole period (P, M_full, n): the symmetric half mirrored."""

@@ -378,9 +378,12 @@ def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray
             gx0, gx1 = sth * wyt - cth * wxt, sth * wyp - cth * wxp
             ad0, ad1 = adot[..., 0], adot[..., 1]
             xd = gx0 * ad0 + gx1 * ad1
-            X = period * np.mean(xd, axis=1)
-            rounding = period * np.mean(np.abs(gx0) * np.abs(ad0) + np.abs(gx1) * np.abs(ad1), 1)
-            scale = period * np.mean(np.abs(xd), axis=1)
+            mean = np.add.reduce  # np.mean's sum, without its Python wrapper; / M below
+            X = period * (mean(xd, 1) / grid.m)
+            rounding = period * (
+                mean(np.abs(gx0) * np.abs(ad0) + np.abs(gx1) * np.abs(ad1), 1) / grid.m
+            )
+            scale = period * (mean(np.abs(xd), 1) / grid.m)
             return X, np.zeros_like(X), scale, np.finfo(float).eps * rounding, jac
         gx, gy = sub.gain_from_geometry(geometry)
         if not grid.symmetric:  # G(a_ref) = 0 by the mirror symmetry of the straight state
