@@ -350,7 +350,10 @@ class TwoLinkShapeDynamics:
         f_ph = tau2 - k * ph
         inv_s = 1.0 / (stt * spp - stp * stp)
         dtype = np.promote_types(np.promote_types(a.dtype, np.asarray(bx).dtype), np.float64)
-        f = np.empty(inv_s.shape + (2,), dtype)
+        shape = inv_s.shape
+        if bbx.shape != shape:  # a field broadcasting against the states
+            shape = np.broadcast_shapes(shape, bbx.shape)
+        f = np.empty(shape + (2,), dtype)
         thd = np.multiply(spp * f_th - stp * f_ph, inv_s, out=f[..., 0])
         phd = np.multiply(stt * f_ph - stp * f_th, inv_s, out=f[..., 1])
         xd = yd = None
