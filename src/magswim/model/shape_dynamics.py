@@ -16,6 +16,8 @@ and ``(xdot, ydot)`` are slaved to it. An evaluator gives ``f`` and the lab velo
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from magswim._numerics import jacobian
@@ -23,6 +25,15 @@ from magswim.errors import NumericalError, ParameterError
 from magswim.model import equations as eq
 from magswim.model.chain import ChainModel
 from magswim.parameters.field import FourierField, OscillatingField
+
+#: Geometry evaluations with at most this many nodes (points times phases) take ``dS/dphi`` by
+#: a complex step rather than the closed form (:meth:`TwoLinkShapeDynamics._geometry`): fewer
+#: NumPy calls (what a small batch costs), more arithmetic (what a large one costs).
+COMPLEX_STEP_MAX_NODES = 256
+
+#: The complex step ``h`` in ``phi`` [rad]: its square (``1e-200``) vanishes beside every real
+#: part, and ``h`` times the derivatives stays far above the underflow threshold.
+COMPLEX_STEP = 1e-100
 
 
 class TwoLinkShapeDynamics:
@@ -48,9 +59,12 @@ class TwoLinkShapeDynamics:
     names = ("l1", "l2", "c_t", "c_n", "h1", "h2", "k", "b_x", "eps", "omega")
 
     def __init__(self, wave: dict[str, np.ndarray] | None = None, **params: np.ndarray) -> None:
-        arrs = np.broadcast_arrays(
-            *[np.asarray(params[k], dtype=float).ravel() for k in self.names]
-        )
+        vals = [params[k] for k in self.names]
+        if all(isinstance(v, (float, int)) or getattr(v, "ndim", 1) == 0 for v in vals):
+            # one point: one array
+            arrs = list(np.array(vals, dtype=float).reshape(len(vals), 1))
+        else:
+            arrs = np.broadcast_arrays(*[np.asarray(v, dtype=float).ravel() for v in vals])
         self.p = dict(zip(self.names, arrs, strict=True))
         self.omega = self.p["omega"]
         self.size = self.omega.size
@@ -76,8 +90,8 @@ class TwoLinkShapeDynamics:
         """:meth:`field_at`, with ``b_x`` a (P, 1) column for the paper's field (broadcast by
         the arithmetic that uses it)."""
         if self.wave is None:
-            p = self._cols()
-            return p["b_x"], (p["b_x"] * p["eps"]) * np.sin(s)
+            k = self._consts_for(s.shape)
+            return k["b_x"], k["bxe"] * np.sin(s)
         return self.field_at(s)
 
     def mean_field(self) -> tuple[np.ndarray, np.ndarray]:
@@ -91,11 +105,29 @@ class TwoLinkShapeDynamics:
 
         With ``derivative``, also ``dS/dphi`` (``dtt, dtp, dpp``): the resistance matrix depends
         on ``phi`` only, and ``S' = Raa' - (Rpa'^T W + W^T Rpa') + W^T Rpp' W`` (from
-        ``d(Rpp^-1) = -Rpp^-1 Rpp' Rpp^-1``), each entry differentiated in closed form below."""
-        k = self._consts()
+        ``d(Rpp^-1) = -Rpp^-1 Rpp' Rpp^-1``), each entry differentiated in closed form
+        (:meth:`_geometry_derivative`). For at most :data:`COMPLEX_STEP_MAX_NODES` real nodes
+        ``S'`` is taken instead by a complex step through the same formulas as ``S``
+        (:meth:`_geometry_complex_step`): exact to rounding as well, and about half the NumPy
+        calls, which is what a small batch costs (its arithmetic is negligible)."""
+        th, ph = a[..., 0], a[..., 1]
+        # contiguous results (an operation on a strided view costs more than the trig call)
+        cth, sth, c, sn = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+        if derivative and c.size <= COMPLEX_STEP_MAX_NODES and not np.iscomplexobj(a):
+            return self._geometry_complex_step(cth, sth, c, sn)
+        k = self._consts_for(c.shape)
+        stt, stp, spp, wxt, wxp, wyt, wyp = self._schur(c, sn, k)
+        out = (stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn)
+        if not derivative:
+            return out
+        return out + self._geometry_derivative(c, sn, wxt, wxp, wyt, wyp, k)
+
+    @staticmethod
+    def _schur(c: np.ndarray, sn: np.ndarray, k: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+        """``S`` (``stt, stp, spp``) and ``W`` (``wxt, wxp, wyt, wyp``) from ``cos, sin`` of
+        ``phi`` (real, or complex for a complex step) and the constants ``k`` of
+        :meth:`_consts_for`."""
         wt, wn, h, hl1 = k["wt"], k["wn"], k["h"], k["hl1"]
-        cos_a, sin_a = np.cos(a), np.sin(a)
-        c, sn = cos_a[..., 1], sin_a[..., 1]
         # link-2 rows: axial a2 = (c, sn | l1 sn/2, 0), normal b2 = (-sn, c | q, l2/2)
         q = hl1 * c + h
         a2t = hl1 * sn
@@ -105,7 +137,7 @@ class TwoLinkShapeDynamics:
         ryy = k["cnl1"] + wt * ss + wn * cc
         wt_a2t, wn_q = wt * a2t, wn * q
         rxt = c * wt_a2t - sn * wn_q
-        rxp = -k["wnh"] * sn
+        rxp = k["nwnh"] * sn
         ryt = sn * wt_a2t + c * wn_q
         ryp = k["wnh"] * c
         rtt = wt_a2t * a2t + wn_q * q + k["rtt0"]
@@ -120,9 +152,58 @@ class TwoLinkShapeDynamics:
         stt = rtt - (rxt * wxt + ryt * wyt)
         stp = rtp - (rxt * wxp + ryt * wyp)
         spp = rpp - (rxp * wxp + ryp * wyp)
-        out = (stt, stp, spp, wxt, wxp, wyt, wyp, cos_a[..., 0], sin_a[..., 0], c, sn)
-        if not derivative:
-            return out
+        return stt, stp, spp, wxt, wxp, wyt, wyp
+
+    def _geometry_complex_step(
+        self, cth: np.ndarray, sth: np.ndarray, c: np.ndarray, sn: np.ndarray
+    ) -> tuple[np.ndarray, ...]:
+        """:meth:`_geometry` with the derivative by a complex step in ``phi``: ``cos, sin`` of
+        ``phi + i h`` to first order (``c - i h sn``, ``sn + i h c``; the ``O(h^2)`` terms are
+        below ``1e-200``), so the imaginary part of each entry is ``h`` times its derivative
+        and the real part is the real computation (the ``h^2`` cross terms vanish beside it)."""
+        ih = 1j * COMPLEX_STEP
+        g = self._schur(c - ih * sn, sn + ih * c, self._consts_for(c.shape, complex))
+        stt, stp, spp = g[0], g[1], g[2]
+        inv_h = 1.0 / COMPLEX_STEP
+        # contiguous real parts: an operation on a strided view costs more than the copy
+        real = np.ascontiguousarray
+        return (
+            real(stt.real),
+            real(stp.real),
+            real(spp.real),
+            real(g[3].real),
+            real(g[4].real),
+            real(g[5].real),
+            real(g[6].real),
+            cth,
+            sth,
+            c,
+            sn,
+            stt.imag * inv_h,
+            stp.imag * inv_h,
+            spp.imag * inv_h,
+        )
+
+    def _geometry_derivative(
+        self,
+        c: np.ndarray,
+        sn: np.ndarray,
+        wxt: np.ndarray,
+        wxp: np.ndarray,
+        wyt: np.ndarray,
+        wyp: np.ndarray,
+        k: dict[str, np.ndarray],
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``dS/dphi`` (``d_tt, d_tp, d_pp``) in closed form from ``cos, sin`` of ``phi``,
+        ``W`` and the constants ``k`` of :meth:`_consts_for`: ``S' = Raa' - (Rpa'^T W + W^T
+        Rpa') + W^T Rpp' W``."""
+        wt, wn, h, hl1 = k["wt"], k["wn"], k["h"], k["hl1"]
+        q = hl1 * c + h
+        a2t = hl1 * sn
+        cc, ss, cs = c * c, sn * sn, c * sn
+        wt_a2t, wn_q = wt * a2t, wn * q
+        rxp = k["nwnh"] * sn
+        ryp = k["wnh"] * c
         # d/dphi of every entry (c' = -sn, sn' = c)
         dq = -a2t
         da2t = hl1 * c
@@ -142,17 +223,19 @@ class TwoLinkShapeDynamics:
         d_tt = dtt - 2.0 * (dxt * wxt + dyt * wyt) + qtt
         d_tp = dtp - (dxt * wxp + dyt * wyp + wxt * dxp + wyt * dyp) + qtp
         d_pp = -2.0 * (dxp * wxp + dyp * wyp) + qpp
-        return out + (d_tt, d_tp, d_pp)
+        return d_tt, d_tp, d_pp
 
     def _consts(self) -> dict[str, np.ndarray]:
-        """Parameter combinations of :meth:`_geometry`, (P, 1) columns (cached)."""
+        """Parameter combinations of :meth:`_geometry` and :meth:`_rates`, (P, 1) columns
+        (cached), the rows of one (C, P, 1) array. One point computes them on Python floats (a
+        NumPy call each would cost more than the arithmetic)."""
         k = self.__dict__.get("_consts_cache")
         if k is None:
-            p = self._cols()
+            p = {n: float(v[0]) for n, v in self.p.items()} if self.size == 1 else self.p
             l1, l2, ct, cn = p["l1"], p["l2"], p["c_t"], p["c_n"]
             wt, wn, h = ct * l2, cn * l2, 0.5 * l2
             rot = cn / 12.0
-            k = dict(
+            vals = dict(
                 l1=l1,
                 wt=wt,
                 wn=wn,
@@ -165,8 +248,42 @@ class TwoLinkShapeDynamics:
                 rtt0=rot * (l1**3 + l2**3),
                 rtp0=rot * l2**3,
                 rpp=wn * h * h + rot * l2**3,
+                nwnh=-(wn * h),
+                h1=p["h1"],
+                h2=p["h2"],
+                k=p["k"],
+                b_x=p["b_x"],
+                bxe=p["b_x"] * p["eps"],
+                nh1=-p["h1"],
+                nh2=-p["h2"],
             )
-            self._consts_cache = k
+            if self.size == 1:
+                stack = np.array(list(vals.values())).reshape(len(vals), 1)
+            else:
+                stack = np.stack([np.broadcast_to(v, (self.size,)) for v in vals.values()])
+            self._consts_stack = stack  # (C, P)
+            k = self._consts_cache = dict(zip(vals, stack[:, :, None], strict=True))
+        return k
+
+    def _consts_for(self, shape: tuple[int, ...], dtype: type = float) -> dict[str, np.ndarray]:
+        """:meth:`_consts` for arrays of ``shape`` (P, M): for at most
+        :data:`COMPLEX_STEP_MAX_NODES` nodes materialised to that shape and ``dtype`` (cached):
+        a same-shape, same-type operation on a small array costs half a broadcasting or mixed
+        real-complex one, which is all a small batch costs; otherwise the (P, 1) columns."""
+        cache = self.__dict__.setdefault("_full_cache", {})
+        key = (shape, dtype)
+        k = cache.get(key)
+        if k is None and (
+            len(shape) != 2 or shape[0] != self.size or shape[0] * shape[1] > COMPLEX_STEP_MAX_NODES
+        ):
+            k = cache[key] = self._consts()
+        elif k is None:
+            base = self._consts()
+            stack = self._consts_stack
+            full = np.empty((len(base),) + shape, dtype=dtype)
+            full[...] = stack[:, :, None]  # one copy for all of them
+            k = dict(zip(base, full, strict=True))
+            cache[key] = k
         return k
 
     def _cols(self) -> dict[str, np.ndarray]:
@@ -203,14 +320,27 @@ class TwoLinkShapeDynamics:
         differentiation."""
         return self._rates(a, *self._field(s), jacobian=True)[:4]
 
-    def _evaluate_all(self, s: np.ndarray, a: np.ndarray) -> tuple:
-        """:meth:`evaluate_jacobian` and the geometry (for :meth:`gain_from_geometry`)."""
-        return self._rates(a, *self._field(s), jacobian=True)
+    def _evaluate_all(self, s: np.ndarray, a: np.ndarray, velocities: bool = True) -> tuple:
+        """:meth:`evaluate_jacobian` and the geometry (for :meth:`gain_from_geometry`);
+        ``velocities=False`` gives ``None`` for ``xdot, ydot``."""
+        return self._rates(a, *self._field(s), jacobian=True, velocities=velocities)
 
-    def _rates(self, a: np.ndarray, bx: np.ndarray, by: np.ndarray, *, jacobian: bool):  # noqa: ANN202
-        p = self._cols()
+    def _rates(  # noqa: ANN202
+        self,
+        a: np.ndarray,
+        bx: np.ndarray,
+        by: np.ndarray,
+        *,
+        jacobian: bool,
+        velocities: bool = True,
+    ):
+        """``f, xdot, ydot`` (and with ``jacobian`` ``df/da`` and the geometry) in the field
+        ``bx, by``; ``velocities=False`` skips ``xdot, ydot`` (``None``: the Newton iteration and
+        the drift do not use them). The results are written into preallocated arrays (``out=``):
+        a small batch costs its NumPy calls, not its arithmetic."""
         g = self._geometry(a, derivative=jacobian)
         stt, stp, spp, wxt, wxp, wyt, wyp, cth, sth, c, sn = g[:11]
+        p = self._consts_for(cth.shape)
         ph = a[..., 1]
         bbx = cth * bx + sth * by  # field in link 1's body frame
         bby = cth * by - sth * bx
@@ -219,30 +349,76 @@ class TwoLinkShapeDynamics:
         f_th = h1 * bby + tau2
         f_ph = tau2 - k * ph
         inv_s = 1.0 / (stt * spp - stp * stp)
-        thd = (spp * f_th - stp * f_ph) * inv_s
-        phd = (stt * f_ph - stp * f_th) * inv_s
-        u = -(wxt * thd + wxp * phd)
-        v = -(wyt * thd + wyp * phd)
-        xd = cth * u - sth * v
-        yd = sth * u + cth * v
-        f = np.stack([thd, phd], axis=-1)
+        dtype = np.promote_types(np.promote_types(a.dtype, np.asarray(bx).dtype), np.float64)
+        shape = inv_s.shape
+        if bbx.shape != shape:  # a field broadcasting against the states
+            shape = np.broadcast_shapes(shape, bbx.shape)
+        f = np.empty(shape + (2,), dtype)
+        thd = np.multiply(spp * f_th - stp * f_ph, inv_s, out=f[..., 0])
+        phd = np.multiply(stt * f_ph - stp * f_th, inv_s, out=f[..., 1])
+        xd = yd = None
+        if velocities:
+            u = -(wxt * thd + wxp * phd)
+            v = -(wyt * thd + wyp * phd)
+            xd = cth * u - sth * v
+            yd = sth * u + cth * v
         if not jacobian:
             return f, xd, yd, g
         d_tt, d_tp, d_pp = g[11:]
         # dF/dtheta (d bbx/dtheta = bby, d bby/dtheta = -bbx) and dF/dphi
-        tau2_t = -h2 * (c * bbx + sn * bby)
-        ft_t = -h1 * bbx + tau2_t
+        tau2_t = p["nh2"] * (c * bbx + sn * bby)
+        ft_t = p["nh1"] * bbx + tau2_t
         fp_t = tau2_t
         tau2_p = tau2_t  # d tau2/dphi = h2 (-sn bby - c bbx): the same expression
         # right-hand sides of S df/dphi = dF/dphi - S' f
         gt = tau2_p - (d_tt * thd + d_tp * phd)
         gp = tau2_p - k - (d_tp * thd + d_pp * phd)
-        jac = np.empty(a.shape + (2,), dtype=np.result_type(a, bx, float))
-        jac[..., 0, 0] = (spp * ft_t - stp * fp_t) * inv_s
-        jac[..., 1, 0] = (stt * fp_t - stp * ft_t) * inv_s
-        jac[..., 0, 1] = (spp * gt - stp * gp) * inv_s
-        jac[..., 1, 1] = (stt * gp - stp * gt) * inv_s
+        jac = np.empty(f.shape + (2,), dtype=f.dtype)
+        np.multiply(spp * ft_t - stp * fp_t, inv_s, out=jac[..., 0, 0])
+        np.multiply(stt * fp_t - stp * ft_t, inv_s, out=jac[..., 1, 0])
+        np.multiply(spp * gt - stp * gp, inv_s, out=jac[..., 0, 1])
+        np.multiply(stt * gp - stp * gt, inv_s, out=jac[..., 1, 1])
         return f, xd, yd, jac, g
+
+    def straight_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Jacobian ``df/da`` (P, 2, 2) at the straight state ``a = 0`` in the mean field
+        ``(b_x, 0)``, and the rates ``f`` (P, 2) there in the unit field ``(0, 1)``.
+
+        :meth:`_rates` at ``phi = theta = 0`` in closed form: link 2's rows are ``a2 = (1, 0 | 0,
+        0)`` and ``b2 = (0, 1 | q, l2/2)`` with ``q = (l1 + l2)/2``, so ``Rpp = diag(c_t l1 + c_t
+        l2, c_n l1 + c_n l2)`` and ``Rpa`` has only its ``y`` row ``(c_n l2 q, c_n l2^2/2)``; the
+        Schur complement is ``S = Raa - r r^T/R_yy`` (``r`` that row), and ``dS/dphi = 0`` (the
+        straight state is a mirror-symmetric point of the geometry). The field enters through
+        ``tau2 = h2 b_y`` (forces) and ``dtau2/dtheta = dtau2/dphi = -h2 b_x`` (Jacobian). The
+        tests check it against :meth:`_rates`."""
+        p = {n: float(v[0]) for n, v in self.p.items()} if self.size == 1 else self.p
+        l1, l2, ct, cn, h1, h2, k = (p[n] for n in ("l1", "l2", "c_t", "c_n", "h1", "h2", "k"))
+        wn, h = cn * l2, 0.5 * l2
+        rot = cn / 12.0
+        q = 0.5 * l1 + h
+        wnh = wn * h
+        ryy = cn * l1 + wn
+        ryt, ryp = wn * q, wnh
+        stt = wn * q * q + rot * (l1**3 + l2**3) - ryt * ryt / ryy
+        stp = wnh * q + rot * l2**3 - ryt * ryp / ryy
+        spp = wn * h * h + rot * l2**3 - ryp * ryp / ryy
+        inv_s = 1.0 / (stt * spp - stp * stp)
+        # unit field (0, 1): F = (h1 + h2, h2)
+        g0 = (spp * (h1 + h2) - stp * h2) * inv_s
+        g1 = (stt * h2 - stp * (h1 + h2)) * inv_s
+        # field (b_x, 0): F = 0, dF/dtheta = (-(h1 + h2) b_x, -h2 b_x), dF/dphi = (-h2 b_x,
+        # -h2 b_x - k)
+        bx = p["b_x"]
+        t = -h2 * bx
+        ft_t, gp = t - h1 * bx, t - k
+        j00 = (spp * ft_t - stp * t) * inv_s
+        j10 = (stt * t - stp * ft_t) * inv_s
+        j01 = (spp * t - stp * gp) * inv_s
+        j11 = (stt * gp - stp * t) * inv_s
+        if self.size == 1:
+            return np.array([[[j00, j01], [j10, j11]]]), np.array([[g0, g1]])
+        jac = np.stack([np.stack([j00, j01], axis=-1), np.stack([j10, j11], axis=-1)], axis=-2)
+        return jac, np.stack([g0, g1], axis=-1)
 
     def lab_velocity_gain(self, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``G_x, G_y`` (P, M, 2) with ``xdot = G_x(a) . adot``, ``ydot = G_y(a) . adot``.
@@ -402,10 +578,13 @@ class GenericShapeDynamics:
         return qd[..., 2:], qd[..., 0], qd[..., 1]
 
 
-def shape_jacobian(dyn, s: np.ndarray, a: np.ndarray):  # noqa: ANN001, ANN201
+def shape_jacobian(dyn, s: np.ndarray, a: np.ndarray, *, velocities: bool = True):  # noqa: ANN001, ANN201
     """``f``, ``xdot``, ``ydot`` and the Jacobian ``df/da`` (P, M, n, n): exact (closed form)
-    for the two-link dynamics, forward differences for the generic core."""
+    for the two-link dynamics, forward differences for the generic core. With
+    ``velocities=False`` the two-link dynamics skips ``xdot, ydot`` (``None``)."""
     if isinstance(dyn, TwoLinkShapeDynamics):
+        if not velocities:
+            return dyn._rates(a, *dyn._field(s), jacobian=True, velocities=False)[:4]
         return dyn.evaluate_jacobian(s, a)
     f, xd, yd = dyn.evaluate(s, a)
     jac = jacobian(lambda z: dyn.evaluate(s, z)[0], a, scheme="forward", f0=f)
@@ -515,6 +694,15 @@ def linearly_stable(eigs: np.ndarray, jac: np.ndarray) -> np.ndarray:
     a stiff but stable one (``alpha = 1e12``) is not put outside. More coordinates: every
     eigenvalue has ``Re < -1e-12 max(|lambda|, 1)``.
     """
+    if jac.shape[0] == 1 and jac.shape[-1] == 2:  # one point: the same tests on floats
+        (j00, j01), (j10, j11) = jac[0].tolist()
+        if not all(math.isfinite(x) for x in (j00, j01, j10, j11)):
+            return np.zeros(1, dtype=bool)
+        p1, p2 = j00 * j11, j01 * j10
+        ok = (-(j00 + j11) > 1e-12 * (abs(j00) + abs(j11))) and (
+            p1 - p2 > 1e-12 * (abs(p1) + abs(p2))
+        )
+        return np.array([ok])
     finite = np.all(np.isfinite(jac), axis=(1, 2))
     j = np.where(finite[:, None, None], jac, 0.0)
     if jac.shape[-1] == 2:

@@ -137,6 +137,8 @@ class _Work:
     nfev: int = 0
     a_ref: np.ndarray = field(init=False)
     X_error: np.ndarray = field(init=False)
+    #: rates of the straight state in the unit field ``(0, 1)`` (P, n), when known
+    g_unit: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.status = np.full(self.P, SolverStatus.NOT_CONVERGED, dtype=object)
@@ -196,7 +198,19 @@ def _half_wave_symmetric(dyn) -> bool:  # noqa: ANN001
 
 def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
     """Linearise about the straight state: the unstable points (eq. 5 violated) and the
-    Jacobian ``A`` per point, which the linear-response guess uses."""
+    Jacobian ``A`` per point, which the linear-response guess uses.
+
+    Two-link swimmer in the paper's field: the closed form at ``a = 0``
+    (:meth:`TwoLinkShapeDynamics.straight_state`) gives both ``A`` and the unit-field rates ``g``
+    of the linear-response guess (kept in ``work.g_unit``); where a point is not stable about
+    ``a = 0`` the general path below runs."""
+    if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None and np.all(dyn.p["b_x"] > 0):
+        P = work.P
+        a0_jac, g_unit = dyn.straight_state()
+        if np.all(linearly_stable(None, a0_jac)):  # type: ignore[arg-type]
+            work.g_unit = g_unit
+            work.nfev += P * (work.n + 1)
+            return np.zeros(P, dtype=bool), a0_jac
     lin = straight_state_eigenvalues(dyn, eigenvalues=work.n != 2)
     if lin is not None:
         eigs, a0_jac = lin
@@ -286,22 +300,29 @@ def _solve_levels(
             elif li == 0 and guess is not None:  # warm-start coefficients (P, K' + 1, n)
                 parts.append(grid.nodes_from(guess[idx], work.a_ref[idx]))
             else:
-                parts.append(linear_guess(_subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx]))
+                g = None if work.g_unit is None else work.g_unit[idx]
+                parts.append(
+                    linear_guess(_subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx], g_unit=g)
+                )
         a0 = parts[0] if len(parts) == 1 else np.concatenate(parts)
         a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol, grid=grid, a_ref=ref)
         work.nfev += nf
-        if continuation and li == 0 and batched:
-            fail = np.flatnonzero(st != SolverStatus.SUCCESS)
+        ok = np.fromiter((x is SolverStatus.SUCCESS for x in st), bool, st.size)
+        if continuation and li == 0 and batched and not ok.all():
+            fail = np.flatnonzero(~ok)
             if fail.size:
                 a_c, st_c, it_c, rs_c, nf_c = eps_continuation(
                     sub.subset(fail), grid, a0_jac[todo[fail]], max_iter, newton_tol, ref[fail]
                 )
                 work.nfev += nf_c
                 a[fail], st[fail], it[fail], rs[fail] = a_c, st_c, it_c, rs_c
-        ok = st == SolverStatus.SUCCESS
+                ok = np.fromiter((x is SolverStatus.SUCCESS for x in st), bool, st.size)
         coef = grid.coefficients(a, ref)
-        tl = np.full(todo.size, np.inf)
-        tl[ok] = grid.tail_of(coef[ok])
+        if ok.all():
+            tl = grid.tail_of(coef)
+        else:
+            tl = np.full(todo.size, np.inf)
+            tl[ok] = grid.tail_of(coef[ok])
         last = li == len(levels) - 1
         accept = ok & ((tl <= tail_tol) | last)
         idx = todo[accept]
@@ -348,10 +369,22 @@ def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray
     the mean over the half period is the mean over the period, and ``Y = 0`` exactly (``ydot``
     changes sign).
     """
-    s = np.broadcast_to(grid.s, (a.shape[0], grid.m))
+    s = grid.s[None, :] if a.shape[0] == 1 else np.broadcast_to(grid.s, (a.shape[0], grid.m))
     if isinstance(sub, TwoLinkShapeDynamics):
-        f, xd, yd, jac, geometry = sub._evaluate_all(s, a)
+        jac, geometry = sub._evaluate_all(s, a, velocities=False)[3:]
         adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
+        if grid.symmetric:  # G(a_ref) = 0 and Y = 0: X alone, component by component
+            _, _, _, wxt, wxp, wyt, wyp, cth, sth = geometry[:9]
+            gx0, gx1 = sth * wyt - cth * wxt, sth * wyp - cth * wxp
+            ad0, ad1 = adot[..., 0], adot[..., 1]
+            xd = gx0 * ad0 + gx1 * ad1
+            mean = np.add.reduce  # np.mean's sum, without its Python wrapper; / M below
+            X = period * (mean(xd, 1) / grid.m)
+            rounding = period * (
+                mean(np.abs(gx0) * np.abs(ad0) + np.abs(gx1) * np.abs(ad1), 1) / grid.m
+            )
+            scale = period * (mean(np.abs(xd), 1) / grid.m)
+            return X, np.zeros_like(X), scale, np.finfo(float).eps * rounding, jac
         gx, gy = sub.gain_from_geometry(geometry)
         if not grid.symmetric:  # G(a_ref) = 0 by the mirror symmetry of the straight state
             gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
@@ -419,13 +452,17 @@ def _drift_and_stability(  # noqa: ANN202
     for k, pts in by_level.items():
         pts_a = np.array(sorted(pts))
         grid = grid_for(k, work.symmetric)
-        a = np.stack([work.nodes[int(i)] for i in pts_a])
+        if pts_a.size == 1:
+            a = work.nodes[int(pts_a[0])][None]
+        else:
+            a = np.stack([work.nodes[int(i)] for i in pts_a])
         ref = work.a_ref[pts_a]
         sub = _subset(dyn, pts_a)
         Xp, Yp, scale, rounding, jac = _drift(sub, grid, a, ref, period[pts_a])
         X[pts_a], Y[pts_a] = Xp, Yp
         work.nfev += pts_a.size * grid.m * (n + 1)
-        err = np.nan_to_num(rounding, nan=np.inf)
+        finite_err = bool(np.isfinite(rounding).all())
+        err = rounding.copy() if finite_err else np.nan_to_num(rounding, nan=np.inf)
         check_pts = np.flatnonzero(np.abs(Xp) < CHECK_RATIO * scale)
         if check_pts.size:
             sub2 = sub.subset(check_pts)
@@ -445,7 +482,10 @@ def _drift_and_stability(  # noqa: ANN202
             err[check_pts] = np.maximum(err[check_pts], d)
         work.X_error[pts_a] = err
         inaccurate = ~(err <= np.maximum(X_RTOL * np.abs(Xp), X_ATOL * lscale[pts_a]))
-        coeffs[pts_a, : grid.k + 1] = np.stack([work.coefs[int(i)] for i in pts_a])
+        if pts_a.size == 1:
+            coeffs[pts_a, : grid.k + 1] = work.coefs[int(pts_a[0])]
+        else:
+            coeffs[pts_a, : grid.k + 1] = np.stack([work.coefs[int(i)] for i in pts_a])
         if floquet == "hill":
             gh = grid_for(hill_harmonics(grid.k), work.symmetric)
             jh = jac
