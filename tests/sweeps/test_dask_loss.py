@@ -91,3 +91,35 @@ def test_cluster_loss_is_one_line_and_keeps_the_work(tmp_path, victim):
     assert resumed.attrs["points_computed"] == 900 - saved
     ref = sweep(n_workers=1, **kw)
     np.testing.assert_array_equal(resumed["X"].values, ref["X"].values)
+
+
+def test_a_chunk_whose_future_fails_once_is_submitted_again(monkeypatch, tmp_path):
+    # a worker killed while its result is fetched can fail a future with an error of
+    # distributed's own; the sweep submits that chunk again (CHUNK_RETRIES) instead of stopping.
+    # An in-process cluster (threads) runs the patched chunk function, which fails its first call
+    # (a marker file counts the calls: the function is serialised to the worker, its closure
+    # copied, so the count cannot live in memory).
+    distributed = pytest.importorskip("distributed")
+    from magswim import sweep
+    from magswim.sweeps import executors as ex
+
+    kw = dict(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=[1.0, 2.0], chunk_size=2)
+    reference = sweep(**kw, n_workers=1)
+    real = ex.solve_chunk
+    log = tmp_path / "calls"
+
+    def flaky(grid, k, options):  # noqa: ANN001, ANN202
+        first = not log.exists()
+        with log.open("a") as f:
+            f.write(f"{k}\n")
+        if first:
+            raise ValueError("too many values to unpack (expected 3)")
+        return real(grid, k, options)
+
+    monkeypatch.setattr(ex, "solve_chunk", flaky)
+    with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cl:
+        with distributed.Client(cl) as client:
+            ds = sweep(**kw, client=client)
+    calls = log.read_text().split()
+    assert len(calls) == 3 and calls.count(calls[0]) == 2  # two chunks, the failed one twice
+    np.testing.assert_array_equal(ds["X"].values, reference["X"].values)

@@ -44,6 +44,9 @@ from magswim.sweeps.store import Store, check_target, clean_stale, stale_start, 
 #: 70 MB), unless the workers write their chunks themselves (``write_on_workers``).
 MAX_INFLIGHT_POINTS = 1_000_000
 
+#: Times a chunk whose Dask future failed is submitted again before the sweep stops.
+CHUNK_RETRIES = 2
+
 
 class SweepInterrupted(KeyboardInterrupt):  # noqa: N818 - a KeyboardInterrupt, named as one
     """The sweep was stopped by SIGINT or SIGTERM; every finished chunk is saved.
@@ -554,6 +557,7 @@ class _Runner:
             self.slots = getattr(executor, "_max_workers", None) or 2
         self.workers = workers  # local processes, started when there is work (run)
         self.inflight: dict[cf.Future, int] = {}
+        self.retries: dict[int, int] = {}
 
     def run(self, grid: Grid, todo: np.ndarray, options, record, sig, path=None) -> None:  # noqa: ANN001
         """Solve the chunks ``todo`` and ``record`` each as it arrives; with ``path``, the
@@ -608,8 +612,24 @@ class _Runner:
                 except Exception as exc:
                     if self.client is None:
                         raise
+                    # a worker killed while its result is fetched can fail the future with an
+                    # error of distributed's own (seen: a ValueError from a truncated reply):
+                    # the chunk is submitted again (its points are pure functions of the grid),
+                    # and the cluster watch reports a cluster that has no worker left
+                    tries = self.retries.get(k, 0)
+                    if tries < CHUNK_RETRIES:
+                        self.retries[k] = tries + 1
+                        if path is None:
+                            again = self.pool.submit(ex.solve_chunk, grid, k, options)
+                        else:
+                            again = self.pool.submit(
+                                ex.solve_and_write_chunk, grid, k, options, path
+                            )
+                        self.inflight[again] = k
+                        continue
                     raise ex.ClusterLostError(
-                        f"a chunk failed on the Dask cluster ({type(exc).__name__}: {exc})"
+                        f"a chunk failed on the Dask cluster {tries + 1} times "
+                        f"({type(exc).__name__}: {exc})"
                     ) from None
                 record(k, values)
             if self.watch is not None:
