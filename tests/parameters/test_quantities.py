@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 
 from magswim.errors import ParameterError
@@ -67,10 +70,74 @@ def test_api_accepts_quantities_and_unit_strings():
     assert lengths.lengths == pytest.approx((4e-6, 3e-6, 5e-6))
 
 
-def test_angular_frequency_refuses_hertz():
+@pytest.mark.parametrize(
+    "text, hz",
+    [
+        # each by hand from f = omega / (2 pi): 2 pi 10 = 62.83185307179586 to double precision
+        ("62.83185307179586 rad/s", 10.0),
+        ("62.83 rad/s", 62.83 / (2 * math.pi)),
+        ("31.41592653589793 radian/second", 5.0),
+        ("360 deg/s", 1.0),  # a full turn per second
+        ("60 rpm", 1.0),  # 60 turns per minute
+        ("10 turn/s", 10.0),
+        ("6.283185307179586 mrad/ms", 1.0),  # 2 pi rad/s
+        # cycles per second stay as they are
+        ("10 Hz", 10.0),
+        ("2 kHz", 2000.0),
+        ("1 GHz", 1e9),
+        ("10 1/s", 10.0),
+    ],
+)
+def test_frequency_reads_angular_frequencies_by_two_pi(text, hz):
+    # pint alone equates rad/s and Hz (the radian is dimensionless): 62.83 rad/s would be 62.83 Hz
+    assert q.to_si(text, "frequency", "frequency") == pytest.approx(hz, rel=1e-14)
+
+
+def test_an_angle_to_another_power_is_refused():
+    with pytest.raises(ParameterError, match=r"frequency.*rad/s.*power 2"):
+        q.to_si("10 rad^2/s", "frequency", "frequency")
+
+
+def test_angular_frequency_reads_hertz_by_two_pi():
     from magswim import OscillatingField
 
-    # pint converts 10 Hz to 10 rad/s (both 1/s); omega must be given as 2 pi f
-    with pytest.raises(ParameterError, match="angular frequency"):
-        OscillatingField(1.0, 0.4, "10 Hz")
+    # by definition omega = 2 pi f for f in Hz; rad/s, deg/s and 1/s are radians per second
+    assert OscillatingField(1.0, 0.4, "10 Hz").omega == pytest.approx(20 * math.pi, rel=1e-14)
+    assert q.to_si("1 kHz", "omega", "angular_frequency") == pytest.approx(2000 * math.pi, 1e-14)
     assert OscillatingField(1.0, 0.4, "10 rad/s").omega == pytest.approx(10.0)
+    assert q.to_si("180 deg/s", "omega", "angular_frequency") == pytest.approx(math.pi, 1e-14)
+    assert q.to_si("10 1/s", "omega", "angular_frequency") == 10.0
+    ureg = q.registry()
+    arr = q.si(ureg.Quantity(np.array([1.0, 2.0]), "Hz"), "omega", "angular_frequency")
+    assert arr == pytest.approx([2 * math.pi, 4 * math.pi], rel=1e-14)
+
+
+@pytest.mark.parametrize(
+    "text, tesla",
+    [
+        # 1 G = 1e-4 T (definition of the gauss), by hand
+        ("50 gauss", 5e-3),
+        ("50 G", 5e-3),
+        ("50 Gs", 5e-3),
+        ("50G", 5e-3),
+        ("5 kG", 0.5),
+        ("20 mG", 2e-6),
+        ("5 mT", 5e-3),
+    ],
+)
+def test_magnetic_field_reads_gauss(text, tesla):
+    assert q.to_si(text, "b_x", "magnetic_field") == pytest.approx(tesla, rel=1e-14)
+
+
+def test_gauss_only_in_a_field():
+    ureg = q.registry()
+    assert q.si(ureg.Quantity(np.array([1.0, 50.0]), "gauss"), "b", "magnetic_field") == (
+        pytest.approx([1e-4, 5e-3], rel=1e-14)
+    )
+    # "G" is the gauss only in a magnetic field: giga elsewhere, and not a length
+    assert q.to_si("2 GHz", "frequency", "frequency") == 2e9
+    assert q.to_si("1 GPa s", "viscosity", "viscosity") == 1e9
+    with pytest.raises(ParameterError, match="wrong dimension"):
+        q.to_si("10 G", "length", "length")
+    with pytest.raises(ParameterError, match="wrong dimension"):
+        q.to_si("10 Gs", "time", "length")

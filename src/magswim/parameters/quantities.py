@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from typing import TYPE_CHECKING, Any
 
 from magswim.errors import ParameterError
@@ -60,8 +61,76 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
+#: Gauss, the CGS unit of magnetic induction, in tesla (by definition, 1 G = 1e-4 T). pint
+#: defines the gauss in the Gaussian system, whose dimension differs from the tesla's; a field
+#: quantity reads it with this factor.
+GAUSS_IN_TESLA = 1e-4
+
+# a bare "G" or "Gs" (the gauss symbols) in a field quantity; "GHz", "mGs" are other tokens
+_GAUSS_SYMBOL = re.compile(r"(?<![A-Za-z_0-9µμ])Gs?(?![A-Za-z_0-9])")
+
+
+class _AngleError(ValueError):
+    """The radian to a power other than 0 or 1 in a frequency."""
+
+
+def _base_name(reg: pint.UnitRegistry, unit: str) -> str:
+    """The unit's name without its prefix: ``"kilohertz"`` -> ``"hertz"``."""
+    candidates = reg.parse_unit_name(unit)
+    return candidates[0][1] if candidates else unit
+
+
+def _has_hertz(reg: pint.UnitRegistry, q: pint.Quantity) -> bool:
+    return any(_base_name(reg, u) == "hertz" for u, _ in q.unit_items())
+
+
+def _gauss_to_tesla(reg: pint.UnitRegistry, q: pint.Quantity) -> pint.Quantity:
+    """``q`` with each gauss unit (``G``, ``mG``, ``kG``...) replaced by ``1e-4 T``."""
+    items = list(q.unit_items())
+    if not any(_base_name(reg, u) == "gauss" for u, _ in items):
+        return q
+    out = reg.Quantity(q.magnitude)
+    for u, power in items:
+        if _base_name(reg, u) == "gauss":
+            prefix = reg.Quantity(1, u).to("gauss").magnitude  # 1 mG = 1e-3 G
+            out = out * (prefix * GAUSS_IN_TESLA * reg.tesla) ** power
+        else:
+            out = out * reg.Unit(u) ** power
+    return out
+
+
+def _normalized(reg: pint.UnitRegistry, q: pint.Quantity, kind: str) -> pint.Quantity:
+    """``q`` in the SI unit of ``kind``, angles and gauss read as a scientist means them.
+
+    pint treats the radian as dimensionless, so it equates ``1 rad/s`` with ``1 Hz``. Here an
+    angular frequency given where a frequency [Hz] is meant is divided by 2 pi (``62.83 rad/s``
+    is 10 Hz, ``360 deg/s`` 1 Hz, ``rpm`` a turn per minute), and a frequency in Hz given where
+    an angular frequency [rad/s] is meant is multiplied by 2 pi; the radian to another power is
+    refused. ``1/s`` stays the number it is in both (cycles per second for a frequency, radians
+    per second for an angular frequency). A magnetic field reads the gauss as 1e-4 T.
+    """
+    unit = SI_UNITS[kind]
+    if kind == "magnetic_field":
+        q = _gauss_to_tesla(reg, q)
+    elif kind in ("frequency", "angular_frequency"):
+        root = q.to_root_units()
+        angle = dict(root.unit_items()).get("radian", 0)
+        if angle not in (0, 1):
+            raise _AngleError(f"radian to the power {angle:g}")
+        if kind == "frequency" and angle == 1:  # radians per second -> turns per second
+            q = (root / reg.radian / (2.0 * math.pi)).to("Hz")
+        elif kind == "angular_frequency" and angle == 0 and _has_hertz(reg, q):
+            q = (q.to("Hz").magnitude * 2.0 * math.pi) * reg.Unit("rad/s")  # turns -> radians
+    return q.to(unit) if unit else q.to("dimensionless")
+
+
 def quantity(value: object, name: str, kind: str) -> pint.Quantity:
     """``value`` (number in SI, string with units, or Quantity) as a Quantity of ``kind``.
+
+    A frequency (``kind="frequency"``, Hz) given as an angular frequency (``"62.83 rad/s"``,
+    ``"360 deg/s"``, ``"60 rpm"``) is converted by 2 pi; an angular frequency given in Hz is
+    converted the other way; a magnetic field takes the gauss (``"50 G"``, ``"50 Gs"``,
+    ``"50 gauss"``) as 1e-4 T (see :func:`_normalized`).
 
     Raises
     ------
@@ -86,14 +155,19 @@ def quantity(value: object, name: str, kind: str) -> pint.Quantity:
             try:  # a bare number is in SI units, as a float would be
                 q = reg.Quantity(float(text), unit)
             except ValueError:
+                if kind == "magnetic_field":
+                    text = _GAUSS_SYMBOL.sub("gauss", text)
                 q = reg.Quantity(text)
         elif isinstance(value, int | float):
             q = reg.Quantity(float(value), unit)
         else:
             raise ParameterError(name, value, expected + " (a number or a string)")
-        out = q.to(unit) if unit else q.to("dimensionless")
+        out = _normalized(reg, q, kind)
     except ParameterError:
         raise
+    except _AngleError as exc:
+        why = f"an angle unit only to the first power, as in rad/s ({exc})"
+        raise ParameterError(name, value, expected, why) from None
     except pint.DimensionalityError:
         raise ParameterError(name, value, expected, "wrong dimension") from None
     except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
@@ -130,23 +204,17 @@ def si(value: object, name: str, kind: str) -> object:
     unchanged, a string with units or a :class:`pint.Quantity` (also one holding an array) is
     converted, a list or tuple element by element. Validation of the numbers is the caller's.
 
-    Angular frequencies (``kind="angular_frequency"``) refuse a quantity in Hz, which pint would
-    convert to rad/s without the factor 2 pi: give ``2 pi f`` or a quantity in rad/s.
+    Angles and gauss are read as in :func:`quantity` (``"10 Hz"`` given as an angular frequency
+    is ``2 pi 10 rad/s``; ``"62.83 rad/s"`` given as a frequency is 10 Hz).
     """
     if isinstance(value, str) or _is_quantity(value):
-        if kind == "angular_frequency":
-            text = str(value) if isinstance(value, str) else f"{value.units}"
-            if "Hz" in text or "hertz" in text:
-                raise ParameterError(
-                    name, value, "an angular frequency in rad/s (for f in Hz give 2 pi f)"
-                )
         if _is_quantity(value) and not isinstance(value.magnitude, int | float):
             import numpy as np
 
             reg = registry()
             q = value if value._REGISTRY is reg else reg.Quantity(str(value))  # type: ignore[union-attr]
             try:
-                mag = np.asarray(q.to(SI_UNITS[kind] or "dimensionless").magnitude, dtype=float)
+                mag = np.asarray(_normalized(reg, q, kind).magnitude, dtype=float)
             except Exception:  # noqa: BLE001 - pint's dimensionality and parse errors
                 raise ParameterError(
                     name, str(value), f"a quantity in {SI_UNITS[kind]}", "wrong dimension"

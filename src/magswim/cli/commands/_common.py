@@ -143,7 +143,8 @@ def add_swimmer_arguments(parser: argparse.ArgumentParser) -> None:
         "--frequency",
         default=None,
         metavar="F",
-        help="field frequency of a physical swimmer or device [Hz; units allowed: '14.6 Hz'] "
+        help="field frequency of a physical swimmer or device [Hz; units allowed: '14.6 Hz', "
+        "'91.7 rad/s' (divided by 2 pi)] "
         f"(default: the device file's, else {DEFAULT_FREQUENCY_HZ:g} Hz)",
     )
     p = parser.add_argument_group(
