@@ -4,11 +4,18 @@ Invalid input raises :class:`ParameterError`, a subclass of :class:`ValueError` 
 names the parameter, its value and the valid range. Numerical failures raise
 :class:`NumericalError` (or are reported through a :class:`SolverStatus` on a result object);
 magswim never returns a silent NaN.
+
+:class:`SolverStatus` is the one vocabulary of outcomes, from the solvers' to a sweep's per-point
+error: :func:`label_of` and :func:`ok` read codes (or members, or arrays of either),
+:func:`codes_of` turns members into codes, and :func:`cf_flag_attributes` gives the CF
+``flag_values``/``flag_meanings`` of a status variable, all from the enumeration itself.
 """
 
 from __future__ import annotations
 
 import enum
+
+import numpy as np
 
 
 class MagswimError(Exception):
@@ -57,6 +64,11 @@ class SolverStatus(enum.Enum):
     ``flag_values``), so a value is never renumbered or reused. ``label`` is the lower-case name
     printed by the CLI and written as ``flag_meanings``. (A plain :class:`enum.Enum`, not an
     ``IntEnum``, so that NumPy keeps members as objects in status arrays.)
+
+    ``POINT_ERROR`` (``-1``, negative so that no solver outcome can take it) is a sweep's point
+    for which the solver raised an error on its own (e.g. a value outside its numerical range):
+    no orbit was computed, the rest of its chunk is kept. It is the last member, so iteration
+    gives the solver outcomes ``0..8`` first, as the files written before it was added list them.
     """
 
     SUCCESS = 0
@@ -68,6 +80,7 @@ class SolverStatus(enum.Enum):
     UNSTABLE_PARAMETERS = 6
     NON_FINITE = 7
     INACCURATE = 8
+    POINT_ERROR = -1
 
     @property
     def code(self) -> int:
@@ -110,4 +123,100 @@ _STATUS_MESSAGES = {
         "the result lost precision to rounding (cancellation): its error estimate exceeds the "
         "stated accuracy"
     ),
+    SolverStatus.POINT_ERROR: (
+        "the solver raised an error for this point alone (e.g. a value outside its numerical "
+        "range): no orbit computed"
+    ),
 }
+
+_BY_CODE = {s.code: s for s in SolverStatus}
+_LABEL = {s.code: s.label for s in SolverStatus}
+
+
+def _code(value: object) -> int:
+    if isinstance(value, SolverStatus):
+        return value.code
+    try:
+        code = int(value)  # type: ignore[call-overload]
+    except (TypeError, ValueError):
+        code = None
+    if code is None or code != value or code not in _BY_CODE:
+        valid = f"a SolverStatus or one of its codes {sorted(_BY_CODE)}"
+        raise ParameterError("status", value, valid)
+    return code
+
+
+def status_of(code: object) -> SolverStatus:
+    """The :class:`SolverStatus` of an integer ``code`` (or of a member, returned as it is).
+
+    Examples
+    --------
+    >>> status_of(5).label, status_of(-1).label
+    ('unstable_orbit', 'point_error')
+    """
+    return _BY_CODE[_code(code)]
+
+
+def codes_of(statuses: object) -> np.ndarray | int:
+    """Integer codes (``int8``) of members or codes, elementwise over an array (a NumPy array of
+    the same shape, 0-d included); an ``int`` for one value that is not an array.
+
+    Examples
+    --------
+    >>> codes_of([SolverStatus.SUCCESS, SolverStatus.POINT_ERROR]).tolist()
+    [0, -1]
+    """
+    if not isinstance(statuses, np.ndarray) and np.ndim(statuses) == 0:
+        return _code(statuses)
+    arr = np.asarray(statuses, dtype=object)
+    return np.fromiter((_code(v) for v in arr.ravel()), np.int8, arr.size).reshape(arr.shape)
+
+
+def label_of(codes: object) -> str | np.ndarray:
+    """Labels (``"success"``, ``"point_error"``, ...) of codes or members, elementwise over an
+    array (a string array of the same shape); a ``str`` for one value. An unknown code raises
+    :class:`ParameterError`.
+
+    Examples
+    --------
+    >>> label_of(0), label_of([2, -1]).tolist()
+    ('success', ['not_settled', 'point_error'])
+    """
+    c = codes_of(codes)
+    if isinstance(c, int):
+        return _LABEL[c]
+    return np.array([_LABEL[int(v)] for v in c.ravel()], dtype=str).reshape(c.shape)
+
+
+def ok(codes: object) -> bool | np.ndarray:
+    """``True`` where the status is ``SUCCESS`` (code 0), elementwise over an array of codes or
+    members (a bool array of the same shape); a ``bool`` for one value.
+
+    Examples
+    --------
+    >>> ok(0), ok([0, 3, -1]).tolist()
+    (True, [True, False, False])
+    """
+    if isinstance(codes, np.ndarray) and codes.dtype.kind in "iu":
+        return codes == SolverStatus.SUCCESS.code  # the fast path of stored status arrays
+    return codes_of(codes) == SolverStatus.SUCCESS.code
+
+
+def cf_flag_attributes() -> dict[str, object]:
+    """The CF attributes of a status variable: ``flag_values`` (every code, a list of ``int``
+    in the order of the enumeration, so that it serialises to JSON as it is), ``flag_meanings``
+    (their labels, blank-separated) and ``flag_messages`` (``"code: message"``, ``" | "``
+    separated).
+
+    Examples
+    --------
+    >>> attrs = cf_flag_attributes()
+    >>> attrs["flag_values"][-1], attrs["flag_meanings"].split()[-1]
+    (-1, 'point_error')
+    """
+    members = list(SolverStatus)
+    return {
+        "flag_values": [s.code for s in members],
+        "flag_meanings": " ".join(s.label for s in members),
+        "flag_messages": " | ".join(f"{s.code}: {s.message}" for s in members),
+    }

@@ -14,18 +14,17 @@ from collections.abc import Mapping
 import numpy as np
 
 from magswim import _validation as check
-from magswim.errors import MagswimError, ParameterError
+from magswim.errors import MagswimError, ParameterError, SolverStatus
 from magswim.model.chain import ChainModel
 from magswim.parameters.field import FourierField
 from magswim.solvers.periodic import periodic_orbit
 
 #: Status code of a point the solver raised an error for on its own (e.g. a value outside the
-#: numerical range, ``omega = 1e-320``): no orbit is computed; the rest of its chunk is kept.
-#: Negative so that it can never collide with a :class:`~magswim.errors.SolverStatus` code.
-POINT_ERROR = -1
-POINT_ERROR_LABEL = "point_error"
-POINT_ERROR_MESSAGE = "the solver raised an error for this point alone (e.g. a value outside "
-POINT_ERROR_MESSAGE += "its numerical range): no orbit computed"
+#: numerical range, ``omega = 1e-320``): :attr:`SolverStatus.POINT_ERROR <magswim.errors.
+#: SolverStatus>`, whose label and message these are.
+POINT_ERROR = SolverStatus.POINT_ERROR.code
+POINT_ERROR_LABEL = SolverStatus.POINT_ERROR.label
+POINT_ERROR_MESSAGE = SolverStatus.POINT_ERROR.message
 
 #: Seconds to wait for a Dask scheduler to answer (a port where something else listens, e.g. a
 #: web server, accepts the connection but never completes the handshake).

@@ -13,8 +13,7 @@ import numpy as np
 import xarray as xr
 
 from magswim import theory
-from magswim.errors import ParameterError, SolverStatus
-from magswim.sweeps.executors import POINT_ERROR, POINT_ERROR_LABEL, POINT_ERROR_MESSAGE
+from magswim.errors import ParameterError, SolverStatus, cf_flag_attributes
 from magswim.sweeps.grid import AXIS_ATTRS, PHYS_OMEGA, Chunk, Grid
 
 #: Format version of sweep stores and files (2: Zarr store with chunk checksums; NetCDF export).
@@ -32,13 +31,7 @@ def _units(units: str) -> dict[str, str]:
 
 def status_attrs() -> dict[str, object]:
     """Attributes of the ``status`` variable: every code, its name and its message."""
-    codes = [s.code for s in SolverStatus] + [POINT_ERROR]
-    labels = [s.label for s in SolverStatus] + [POINT_ERROR_LABEL]
-    messages = [s.message for s in SolverStatus] + [POINT_ERROR_MESSAGE]
-    return {
-        "flag_values": codes,
-        "flag_meanings": " ".join(labels),
-        "flag_messages": " | ".join(f"{c}: {m}" for c, m in zip(codes, messages, strict=True)),
+    return cf_flag_attributes() | {
         "description": "periodic solver status (0 = success; otherwise X, V are NaN, see message)",
     }
 
@@ -299,5 +292,5 @@ def status_summary(ds: xr.Dataset) -> dict[str, int]:
     codes, n = np.unique(ds["status"].values[done], return_counts=True)
     for c, k in zip(codes, n, strict=True):
         counts[int(c)] = int(k)
-    labels = {s.code: s.label for s in SolverStatus} | {POINT_ERROR: POINT_ERROR_LABEL}
+    labels = {s.code: s.label for s in SolverStatus}
     return {labels[c]: k for c, k in counts.items() if c in labels}

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from magswim.errors import NumericalError, SolverStatus
+from magswim.errors import NumericalError, SolverStatus, codes_of, ok
 
 
 @dataclass
@@ -71,12 +71,12 @@ class PeriodicOrbit:
     @property
     def status_codes(self) -> np.ndarray:
         """Statuses as their stable integer values (:class:`~magswim.errors.SolverStatus`)."""
-        return np.vectorize(lambda s: s.code, otypes=[np.int8])(self.status)
+        return codes_of(np.asarray(self.status, dtype=object))
 
     @property
     def success(self) -> np.ndarray:
         """Boolean array: the point converged to a stable orbit."""
-        return np.vectorize(lambda s: s.ok, otypes=[bool])(self.status)
+        return ok(np.asarray(self.status, dtype=object))
 
     @property
     def all_ok(self) -> bool:
