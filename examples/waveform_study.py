@@ -109,7 +109,9 @@ def figures(results: dict) -> list[Path]:
                 r["leading_order"][h]["gain"])  # fmt: skip
             a.plot(np.r_[0.0, e], np.r_[lo, g], ["-", "--"][hi], marker="o", ms=3,
                    color=COLORS[ci], label=f"{names[case]}, H = {h}")  # fmt: skip
-    a.axhline(16 / np.pi**2, color="0.4", lw=0.8, ls=":", label="(4/pi)^2: square wave's fundamental")
+    a.axhline(
+        16 / np.pi**2, color="0.4", lw=0.8, ls=":", label="(4/pi)^2: square wave's fundamental"
+    )
     a.set_xlabel("eps_max = peak |b_y| / b_x   (0: leading order)")
     a.set_ylabel("gain V_opt / V_sinusoid")
     a.set_title("gain over the best sinusoid, peak limit")
@@ -138,13 +140,15 @@ def figures(results: dict) -> list[Path]:
     fig, ax = new_figure(width=5.0, height=3.0)
     a = ax[0, 0]
     t = np.linspace(0, 1, 801)
-    for i, x in enumerate(sorted((x for x in results["I"]["runs"] if x["eps_max"] == 0.4
-                                  and x["constraint"] == "peak"), key=lambda x: x["harmonics"])):  # fmt: skip
+    peak_runs = [
+        x for x in results["I"]["runs"] if x["eps_max"] == 0.4 and x["constraint"] == "peak"
+    ]
+    for i, x in enumerate(sorted(peak_runs, key=lambda x: x["harmonics"])):
         n = np.arange(1, x["harmonics"] + 1)
-        by = np.cos(2 * np.pi * np.outer(t, n)) @ x["by_cos"] + np.sin(
-            2 * np.pi * np.outer(t, n)) @ x["by_sin"]  # fmt: skip
-        a.plot(t, by * np.sign(x["by_sin"][0]), color=COLORS[i],
-               label=f"H = {x['harmonics']}: gain {x['gain']:.3f}, omega = {x['omega']:.3g}")  # fmt: skip
+        phase = 2 * np.pi * np.outer(t, n)
+        by = np.cos(phase) @ x["by_cos"] + np.sin(phase) @ x["by_sin"]
+        label = f"H = {x['harmonics']}: gain {x['gain']:.3f}, omega = {x['omega']:.3g}"
+        a.plot(t, by * np.sign(x["by_sin"][0]), color=COLORS[i], label=label)
     a.axhline(0.4, color="0.5", lw=0.8, ls=":")
     a.set_xlabel("t/T")
     a.set_ylabel("b_y / b_x")
