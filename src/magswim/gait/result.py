@@ -3,10 +3,21 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from magswim.errors import SolverStatus
+from magswim.parameters import units
+from magswim.parameters.field import OscillatingField
+
+
+class PaperScales(NamedTuple):
+    """The paper's normalisation of a gait: ``X/(eps^2 l)``, ``V t_m/(eps^2 l)``."""
+
+    length: float  # l [model length]
+    t_m: float  # [model time]
+    eps: float | np.ndarray
 
 
 @dataclass
@@ -59,7 +70,7 @@ class GaitResult:
     nfev: int = 0
     history: np.ndarray | None = field(default=None, repr=False)
     extra: dict = field(default_factory=dict, repr=False)
-    scales: tuple | None = field(default=None, repr=False)
+    scales: PaperScales | None = field(default=None, repr=False)
 
     @property
     def success(self) -> bool:
@@ -87,14 +98,13 @@ class GaitResult:
         return float(out) if np.ndim(out) == 0 else out
 
 
-def paper_scales(model) -> tuple | None:  # noqa: ANN001 - a ChainModel
-    """``(l, t_m, eps)`` of a model of the paper's swimmer (two equal links, the paper's field),
-    for :attr:`GaitResult.X_norm`; ``None`` for any other model."""
-    from magswim.parameters import units
-    from magswim.parameters.field import OscillatingField
-
+def paper_scales(model) -> PaperScales | None:  # noqa: ANN001 - a ChainModel
+    """:class:`PaperScales` of a model of the paper's swimmer (two equal links, ``h2 > 0``, the
+    paper's field), for :attr:`GaitResult.X_norm`; ``None`` for any other model. The length and
+    ``t_m`` are :func:`magswim.parameters.units.reference_scales` (the paper's for this swimmer);
+    a batched dimensionless model is in its own units ``l = t_m = 1``."""
     if model.batch_shape:
-        return 1.0, 1.0, model.dimensionless_parameters["eps"]
+        return PaperScales(1.0, 1.0, model.dimensionless_parameters["eps"])
     sw, f = model.swimmer, model.field
     if not (
         sw is not None
@@ -105,6 +115,5 @@ def paper_scales(model) -> tuple | None:  # noqa: ANN001 - a ChainModel
         and sw.magnetizations[1] > 0
     ):
         return None
-    l = sw.lengths[0]
-    t_m = float(units.visco_magnetic_time(length=l, c_t=sw.c_t, b_x=f.b_x, h2=sw.magnetizations[1]))
-    return l, t_m, f.eps
+    s = units.reference_scales(sw, f.b_x)
+    return PaperScales(s.length, s.t_m, f.eps)

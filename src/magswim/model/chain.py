@@ -16,6 +16,7 @@ from magswim import _validation as check
 from magswim.errors import ParameterError
 from magswim.model import equations as eq
 from magswim.model.joints import JointLaw, LinearSpring
+from magswim.parameters import units
 from magswim.parameters.field import Field, FourierField, OscillatingField
 from magswim.parameters.swimmer import Swimmer
 
@@ -163,18 +164,8 @@ class ChainModel:
             swimmer = Swimmer.from_dimensionless(float(alpha), float(beta), drag_ratio=drag_ratio)
             model = cls(swimmer, OscillatingField(1.0, float(eps), float(omega)))
         else:
-            model = cls.__new__(cls)
-            model._bind(
-                swimmer=None,
-                field=_BatchOscillatingField(eps, omega),  # type: ignore[arg-type]
-                joints=(),
-                lengths=np.ones(shape + (2,)),
-                magnetizations=np.stack([beta, np.ones(shape)], axis=-1),
-                c_t=np.full(shape, 0.75),
-                c_n=np.full(shape, 0.75 * drag_ratio),
-                linear_stiffness=(alpha / 16.0)[..., None],
-                batch_shape=shape,
-            )
+            field = _BatchOscillatingField(eps, omega)
+            model = cls._batch(alpha, beta, drag_ratio, field)  # type: ignore[arg-type]
         model.dimensionless_parameters = dict(alpha=alpha, beta=beta, eps=eps, omega=omega)
         return model
 
@@ -195,21 +186,32 @@ class ChainModel:
             swimmer = Swimmer.from_dimensionless(float(alpha), float(beta), drag_ratio=drag_ratio)
             model = cls(swimmer, field)
         else:
-            model = cls.__new__(cls)
-            model._bind(
-                swimmer=None,
-                field=field,
-                joints=(),
-                lengths=np.ones(shape + (2,)),
-                magnetizations=np.stack([beta, np.ones(shape)], axis=-1),
-                c_t=np.full(shape, 0.75),
-                c_n=np.full(shape, 0.75 * drag_ratio),
-                linear_stiffness=(alpha / 16.0)[..., None],
-                batch_shape=shape,
-            )
+            model = cls._batch(alpha, beta, drag_ratio, field)
         eps = np.broadcast_to(field.eps, shape)
         omega = np.broadcast_to(field.omega, shape)
         model.dimensionless_parameters = dict(alpha=alpha, beta=beta, eps=eps, omega=omega)
+        return model
+
+    @classmethod
+    def _batch(
+        cls, alpha: np.ndarray, beta: np.ndarray, drag_ratio: float, field: Field
+    ) -> ChainModel:
+        """A batch of dimensionless two-link points: the parameter arrays computed once by
+        :func:`magswim.parameters.units.two_link_parameters` (no :class:`Swimmer`)."""
+        shape = alpha.shape
+        p = units.two_link_parameters(alpha=alpha, beta=beta, drag_ratio=drag_ratio)
+        model = cls.__new__(cls)
+        model._bind(
+            swimmer=None,
+            field=field,
+            joints=(),
+            lengths=np.broadcast_to(p["length"], shape + (2,)).copy(),
+            magnetizations=np.stack([p["h1"], np.broadcast_to(p["h2"], shape)], axis=-1),
+            c_t=np.broadcast_to(p["c_t"], shape).copy(),
+            c_n=np.broadcast_to(p["c_n"], shape).copy(),
+            linear_stiffness=p["stiffness"][..., None],
+            batch_shape=shape,
+        )
         return model
 
     # ------------------------------------------------------------------ equations of motion

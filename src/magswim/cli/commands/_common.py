@@ -19,6 +19,7 @@ import numpy as np
 
 from magswim.errors import ParameterError
 from magswim.model.chain import ChainModel
+from magswim.parameters import units
 from magswim.parameters.field import OscillatingField
 from magswim.parameters.swimmer import DimensionlessGroups, Swimmer, dimensionless_groups
 
@@ -174,8 +175,9 @@ class Problem:
     """A swimmer, its field and model, from command-line flags.
 
     ``groups`` are the paper's ``t_m, t_k, alpha, beta, omega t_m`` (``None`` for a device that
-    is not the paper's two-link swimmer: then ``t_m`` and ``t_k`` use the mean link length and
-    the largest magnetic moment, and ``alpha, beta`` are not defined).
+    is not the paper's two-link swimmer: then ``l``, ``t_m`` and ``t_k`` are
+    :func:`magswim.parameters.units.reference_scales`, the mean link length and the front link's
+    moment, and ``alpha, beta`` are not defined).
     """
 
     model: ChainModel
@@ -192,11 +194,6 @@ class Problem:
     def t_m(self) -> float:
         return self.groups.t_m if self.groups is not None else self.t_m_value
 
-    @property
-    def body_length(self) -> float:
-        """``L = sum l_i`` [m] (in units of l in dimensionless mode)."""
-        return float(sum(self.swimmer.lengths)) / (self.length if self.mode == "physical" else 1)
-
     def inputs(self) -> dict[str, float | None]:
         """The dimensionless inputs ``alpha, beta, eps, omega`` (omega in 1/t_m)."""
         g = self.groups
@@ -207,36 +204,24 @@ class Problem:
             omega=self.field.omega * self.t_m,
         )
 
+    @property
+    def scales(self) -> units.ReferenceScales:
+        """The run's reference scales: ``l``, ``t_m``, ``t_k`` per joint, the body length."""
+        body = float(sum(self.swimmer.lengths))
+        return units.ReferenceScales(self.length, self.t_m, tuple(self.t_k_values), body)
+
     def physical(self, X: float, V: float) -> dict[str, object]:
-        """The unit-explicit results of a physical run (SI units in the key names)."""
-        L = float(sum(self.swimmer.lengths))
-        t_k = [g for g in self.t_k_values]
+        """The unit-explicit results of a physical run (SI units in the key names): ``X``, ``V``
+        [m, m/s] of the physical model through :func:`magswim.parameters.units.si_gait`."""
+        sc = self.scales
+        t_k = list(sc.t_k)
         return {
-            "X_m": X,
-            "V_m_per_s": V,
-            "V_body_lengths_per_s": V / L,
+            **units.si_gait(X, V, sc, dimensionless=False),
             "frequency_Hz": self.field.omega / (2 * math.pi),
-            "t_m_s": self.t_m,
+            "t_m_s": sc.t_m,
             "t_k_s": t_k[0] if len(t_k) == 1 else t_k,
-            "body_length_m": L,
+            "body_length_m": sc.body_length,
         }
-
-
-def _reference_times(swimmer: Swimmer, b_x: float) -> tuple[float, tuple[float, ...]]:
-    """``t_m`` [s] and ``t_k`` per joint [s] of any chain: the paper's formulas with the mean link
-    length and the largest magnetic moment (exactly the paper's for two equal links)."""
-    from magswim.parameters import units
-
-    l = float(np.mean(swimmer.lengths))
-    h = max(swimmer.magnetizations, key=abs)
-    if h == 0:
-        raise ParameterError("magnetic_moment", 0.0, "nonzero on at least one link")
-    t_m = float(units.visco_magnetic_time(length=l, c_t=swimmer.c_t, b_x=b_x, h2=abs(h)))
-    t_k = tuple(
-        float(units.visco_elastic_time(length=l, c_t=swimmer.c_t, stiffness=k))
-        for k in swimmer.stiffnesses
-    )
-    return t_m, t_k
 
 
 def _frequency(args: argparse.Namespace, default: float | None) -> float:
@@ -274,10 +259,9 @@ def _device_problem(args: argparse.Namespace, device, name: str) -> Problem:  # 
             groups, t_k = None, ()
     except ParameterError:
         groups, t_k = None, ()
-        length = float(np.mean(swimmer.lengths))
     if groups is None:
-        t_m, t_k = _reference_times(swimmer, field.b_x)
-        length = float(np.mean(swimmer.lengths))
+        ref = units.reference_scales(swimmer, field.b_x)
+        t_m, t_k, length = ref.t_m, ref.t_k, ref.length
     else:
         t_m = groups.t_m
     if groups is not None:
