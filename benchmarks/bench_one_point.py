@@ -12,7 +12,7 @@ multipliers, a one-point solve starting at 16 harmonics) and of two baselines:
   (the naive marcher needs 9-55 of them, ``docs/performance.md``).
 
 * ``closed-form path``: the same call with the small-batch evaluation switched off
-  (``shape_dynamics.COMPLEX_STEP_MAX_NODES = 0``: ``dS/dphi`` in closed form and (P, 1)
+  (``two_link_geometry.COMPLEX_STEP_MAX_NODES = 0``: ``dS/dphi`` in closed form and (P, 1)
   broadcast constants, the path of large batches); the scalar Newton bookkeeping and the
   closed-form straight state of one point stay on.
 
@@ -35,7 +35,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from magswim import ChainModel, periodic_gait
-from magswim.model import shape_dynamics
+from magswim.model import two_link_geometry as shape_dynamics
 
 POINTS = [(5.0, 0.0, 0.4, np.sqrt(5.0)), (-2.7, 0.45, 0.4, 1.82), (1.0, 0.0, 0.4, 0.1)]
 CALLS, REPEAT = 50, 7

@@ -80,9 +80,8 @@ def test_fourier_waveform_closed_form_agrees_with_generic_core_and_paper_field()
 
 
 def test_analytic_jacobian_matches_complex_step():
-    """The closed-form df/da (evaluate_jacobian, used by the Newton solver) against complex-step
-    differentiation of the rates (exact to rounding, an independent derivative)."""
-    from magswim.model.shape_dynamics import shape_jacobian
+    """The closed-form df/da (rates(jacobian=True), used by the Newton solver) against
+    complex-step differentiation of the rates (exact to rounding, an independent derivative)."""
     from magswim.parameters.field import FourierField
 
     rng = np.random.default_rng(2)
@@ -94,7 +93,7 @@ def test_analytic_jacobian_matches_complex_step():
     for dyn in (TwoLinkShapeDynamics(**params), shape_dynamics(waveform)):
         s = rng.uniform(0, 2 * np.pi, (dyn.size, 7))
         a = rng.uniform(-2, 2, (dyn.size, 7, 2))
-        f, xd, yd, jac = shape_jacobian(dyn, s, a)
+        f, jac, xd, yd = dyn.rates(s, a, jacobian=True)[:4]
         for u, v in zip((f, xd, yd), dyn.evaluate(s, a), strict=True):
             np.testing.assert_array_equal(u, v)
         h = 1e-30
@@ -114,19 +113,19 @@ def test_complex_step_and_closed_form_schur_derivatives_agree(monkeypatch):
     """Small batches take dS/dphi by a complex step, large ones in closed form: two exact
     derivatives of the same Schur complement, equal to rounding; the rates themselves do not
     depend on the path (the real parts of the complex step are the real computation)."""
-    from magswim.model import shape_dynamics as sd
+    from magswim.model import two_link_geometry as sd
 
     rng = np.random.default_rng(5)
     dyn = _random_two_link(rng, 5)
     s = rng.uniform(0, 2 * np.pi, (5, 7))
     a = rng.uniform(-2, 2, (5, 7, 2))
     assert a[..., 0].size <= sd.COMPLEX_STEP_MAX_NODES  # this batch takes the complex step
-    g_cs = dyn._geometry(a, derivative=True)
-    f_cs, x_cs, y_cs, j_cs = dyn.evaluate_jacobian(s, a)
+    g_cs = sd.geometry(dyn._constants(), a, derivative=True)
+    f_cs, j_cs, x_cs, y_cs = dyn.rates(s, a, jacobian=True)[:4]
     monkeypatch.setattr(sd, "COMPLEX_STEP_MAX_NODES", 0)
     closed = _random_two_link(np.random.default_rng(5), 5)  # fresh caches
-    g_cf = closed._geometry(a, derivative=True)
-    f_cf, x_cf, y_cf, j_cf = closed.evaluate_jacobian(s, a)
+    g_cf = sd.geometry(closed._constants(), a, derivative=True)
+    f_cf, j_cf, x_cf, y_cf = closed.rates(s, a, jacobian=True)[:4]
     for u, v in zip(g_cs[:11], g_cf[:11], strict=True):
         np.testing.assert_allclose(u, v, rtol=1e-14, atol=1e-14)
     for u, v in zip(g_cs[11:], g_cf[11:], strict=True):
@@ -146,7 +145,7 @@ def test_closed_form_straight_state_matches_the_rates():
     for p in (1, 6):
         dyn = _random_two_link(rng, p)
         jac, g = dyn.straight_state()
-        ref = dyn._rates(np.zeros((p, 1, 2)), np.zeros((p, 1)), np.ones((p, 1)), jacobian=False)
+        ref = dyn.rates(None, np.zeros((p, 1, 2)), field=(np.zeros((p, 1)), np.ones((p, 1))))
         # the same terms summed in another order: rounding
         np.testing.assert_allclose(jac, straight_state_jacobian(dyn), rtol=1e-13, atol=1e-14)
         np.testing.assert_allclose(g, ref[0][:, 0], rtol=1e-13, atol=1e-14)

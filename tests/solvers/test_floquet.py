@@ -7,7 +7,7 @@ import pytest
 
 from magswim.errors import ParameterError, SolverStatus
 from magswim.model.chain import ChainModel
-from magswim.model.shape_dynamics import shape_dynamics, shape_jacobian
+from magswim.model.shape_dynamics import shape_dynamics
 from magswim.solvers.periodic import periodic_orbit
 from magswim.solvers.periodic._spectral import grid_for
 
@@ -63,7 +63,7 @@ def test_hill_product_is_liouville(alpha, beta, eps, omega):
     dyn = shape_dynamics(model)
     grid = grid_for(int(orb.n_harmonics), True)
     a = grid.nodes_from(np.asarray(orb.coefficients)[None], np.zeros((1, 2)))
-    jac = shape_jacobian(dyn, grid.s[None], a)[3][0]
+    jac = dyn.rates(grid.s[None], a, jacobian=True).jacobian[0]
     log_det = (2 * np.pi / omega) * np.mean(np.trace(jac, axis1=-2, axis2=-1))
     mu = orb.floquet_multipliers
     assert np.log(abs(mu[0] * mu[1])) == pytest.approx(log_det, rel=1e-9, abs=1e-9)

@@ -321,7 +321,7 @@ def test_one_point_fast_paths_agree_with_the_batched_closed_form_path(monkeypatc
     the same ``K`` (a batch of at most ``SMALL_BATCH`` points starts at the same level): the
     results differ by the rounding of the two derivative formulas in Newton's path, far below
     the 1e-12 asked of X."""
-    from magswim.model import shape_dynamics as sd
+    from magswim.model import two_link_geometry as sd
     from magswim.solvers.periodic.orbit import SMALL_BATCH
 
     alpha = np.array([5.0, -2.7, 1.0, 0.0])[:SMALL_BATCH]

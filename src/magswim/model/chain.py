@@ -234,20 +234,25 @@ class ChainModel:
         """Generalised forces ``F(q, t)``, shape ``(..., N+2)``."""
         return eq.generalized_forces(q, self.B(t), self.magnetizations, self.joint_torques(q))
 
-    def rhs(self, t: np.ndarray | float, q: np.ndarray) -> np.ndarray:
-        """``qdot`` at time(s) ``t`` and state(s) ``q`` (shape ``(..., N+2)``), eq. (3)."""
-        q = np.asarray(q, dtype=float)
-        if q.shape[-1] != self.n_coords:
-            raise ParameterError("q", q.shape, f"an array whose last axis has {self.n_coords}")
+    def velocities(self, q: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """``qdot`` solving ``R(q) qdot = F(q, B)`` at states ``q`` (``(..., N+2)``) in the field
+        ``B`` (``(..., 2)``): the equations of motion assembled from the model's components."""
         return eq.velocities(
             q,
-            self.B(t),
+            B,
             self.lengths,
             self.magnetizations,
             self.c_t,
             self.c_n,
             self.joint_torques(q),
         )
+
+    def rhs(self, t: np.ndarray | float, q: np.ndarray) -> np.ndarray:
+        """``qdot`` at time(s) ``t`` and state(s) ``q`` (shape ``(..., N+2)``), eq. (3)."""
+        q = np.asarray(q, dtype=float)
+        if q.shape[-1] != self.n_coords:
+            raise ParameterError("q", q.shape, f"an array whose last axis has {self.n_coords}")
+        return self.velocities(q, self.B(t))
 
     def ode(self, t: float, y: np.ndarray) -> np.ndarray:
         """``rhs`` in SciPy's layout: ``y`` of shape ``(n,)`` or ``(n, k)`` (vectorized)."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -140,7 +140,10 @@ class FourierField:
     (1, 0.4)
     """
 
-    _names = ("bx_cos", "bx_sin", "by_cos", "by_sin")
+    #: Names of the Fourier coefficient fields, in the order of their components.
+    COEFFICIENTS: ClassVar[tuple[str, ...]] = ("bx_cos", "bx_sin", "by_cos", "by_sin")
+    # the former private name, read by sweeps/executors.py until that code moves (issue 22)
+    _names: ClassVar[tuple[str, ...]] = COEFFICIENTS
 
     b_x: float = 1.0
     omega: float | np.ndarray = 1.0
@@ -158,7 +161,7 @@ class FourierField:
         )
         object.__setattr__(self, "b_x", b_x)
         object.__setattr__(self, "omega", float(omega) if omega.ndim == 0 else omega)
-        names = ("bx_cos", "bx_sin", "by_cos", "by_sin")
+        names = self.COEFFICIENTS
         coef = [_coefficients(k, getattr(self, k)) for k in names]
         means = [_coefficients(k, getattr(self, k))[..., 0] for k in ("bx_mean", "by_mean")]
         h = max(1, *(c.shape[-1] for c in coef))
@@ -212,7 +215,7 @@ class FourierField:
         """Equivalent amplitude of the oscillating part, in units of ``b_x``: the root of the sum
         of the squared coefficients of both components (``eps`` for the paper's field; the RMS
         of the oscillation is ``eps/sqrt(2)``)."""
-        sq = sum(np.sum(np.square(getattr(self, k)), axis=-1) for k in self._names)
+        sq = sum(np.sum(np.square(getattr(self, k)), axis=-1) for k in self.COEFFICIENTS)
         out = np.sqrt(sq)
         return float(out) if np.ndim(out) == 0 else out
 
@@ -239,7 +242,7 @@ class FourierField:
 
     def __repr__(self) -> str:
         parts = [f"b_x={self.b_x!r}", f"omega={self.omega!r}"]
-        for k in ("bx_mean", "by_mean", *self._names):
+        for k in ("bx_mean", "by_mean", *self.COEFFICIENTS):
             v = np.asarray(getattr(self, k))
             parts.append(f"{k}={v.tolist()!r}")
         return f"FourierField({', '.join(parts)})"

@@ -18,7 +18,7 @@ from functools import lru_cache
 import numpy as np
 
 from magswim.errors import SolverStatus
-from magswim.model.shape_dynamics import TwoLinkShapeDynamics, shape_jacobian
+from magswim.model.shape_contract import ShapeDynamics
 from magswim.solvers.periodic._spectral import Grid, grid_for
 
 #: Angles beyond this [rad] mean the Newton iteration left the physical orbit: ``DIVERGED``.
@@ -37,7 +37,7 @@ def _ref(P: int, n: int, a_ref: np.ndarray | None) -> np.ndarray:
 
 
 def linear_guess(
-    dyn,  # noqa: ANN001
+    dyn: ShapeDynamics,
     m: int | Grid,
     a0_jac: np.ndarray,
     a_ref: np.ndarray | None = None,
@@ -52,12 +52,12 @@ def linear_guess(
     grid = m if isinstance(m, Grid) else grid_for((m - 1) // 2, False)
     P, n = dyn.size, dyn.n
     ref = _ref(P, n, a_ref)
-    if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None:
+    if dyn.paper_field:
         return _linear_guess_paper_field(dyn, grid, a0_jac, ref, g_unit)
     full = grid_for(grid.k, False)  # the forcing's harmonics over the whole period
     mf = full.m
     s = np.broadcast_to(full.s, (P, mf))
-    g = dyn.evaluate(s, np.broadcast_to(ref[:, None, :], (P, mf, n)).copy())[0]
+    g = dyn.rates(s, np.broadcast_to(ref[:, None, :], (P, mf, n)).copy(), velocities=False).rates
     gh = np.fft.rfft(g, axis=1)  # (P, K+1, n)
     kk = np.arange(gh.shape[1])
     lhs = 1j * kk[None, :, None, None] * dyn.omega[:, None, None, None] * np.eye(n) - a0_jac[
@@ -74,7 +74,7 @@ def linear_guess(
 
 
 def _linear_guess_paper_field(
-    dyn: TwoLinkShapeDynamics,
+    dyn: ShapeDynamics,
     grid: Grid,
     a0_jac: np.ndarray,
     ref: np.ndarray,
@@ -87,7 +87,8 @@ def _linear_guess_paper_field(
     P, n = ref.shape
     g = g_unit
     if g is None:
-        g = dyn._rates(ref[:, None, :], np.zeros((P, 1)), np.ones((P, 1)), jacobian=False)[0][:, 0]
+        unit = (np.zeros((P, 1)), np.ones((P, 1)))
+        g = dyn.rates(None, ref[:, None, :], velocities=False, field=unit).rates[:, 0]
     if P == 1 and n == 2:  # one point: Cramer's rule on Python complex numbers
         (j00, j01), (j10, j11) = a0_jac[0].tolist()
         g0, g1 = g[0].tolist()
@@ -104,7 +105,7 @@ def _linear_guess_paper_field(
         except np.linalg.LinAlgError:
             return np.broadcast_to(ref[:, None, :], (P, grid.m, n)).copy()
     c[~np.isfinite(c)] = 0.0
-    amp = (dyn.p["b_x"] * dyn.p["eps"])[:, None, None]
+    amp = (dyn.b_x * dyn.eps)[:, None, None]
     sn, cs = grid.sin_s[None, :, None], grid.cos_s[None, :, None]
     return ref[:, None, :] + amp * (c.real[:, None, :] * sn + c.imag[:, None, :] * cs)
 
@@ -141,7 +142,7 @@ def newton_matrix(op: _Operator, omega: np.ndarray, jac: np.ndarray) -> np.ndarr
 
 
 def newton(
-    dyn,  # noqa: ANN001
+    dyn: ShapeDynamics,
     a: np.ndarray,
     *,
     max_iter: int,
@@ -191,7 +192,7 @@ def newton(
     s = np.broadcast_to(grid.s, (P, m))
     prev = np.full(P, np.inf)  # the previous step (none yet)
     for it in range(1, max_iter + 1):
-        f, _, _, jac = shape_jacobian(sub, s, aa, velocities=False)
+        f, jac = sub.rates(s, aa, jacobian=True, velocities=False)[:2]
         nfev += active.size * m * (n + 1)
         om = sub.omega
         r = om[:, None, None] * (op.d @ (aa - rr[:, None, :])) - f
@@ -245,7 +246,7 @@ def newton(
 
 
 def _newton_one(  # noqa: ANN202
-    dyn,  # noqa: ANN001
+    dyn: ShapeDynamics,
     a: np.ndarray,
     max_iter: int,
     tol: float,
@@ -269,7 +270,7 @@ def _newton_one(  # noqa: ANN202
     it = 0
     while it < max_iter:
         it += 1
-        f, _, _, jac = shape_jacobian(dyn, s, a, velocities=False)
+        f, jac = dyn.rates(s, a, jacobian=True, velocities=False)[:2]
         nfev += m * (n + 1)
         r = om3 * (op.d @ (a - rr)) - f
         resid = float(np.abs(r).max())
@@ -317,7 +318,7 @@ def _newton_one(  # noqa: ANN202
 
 
 def continuation(
-    dyn,  # noqa: ANN001
+    dyn: ShapeDynamics,
     m: int | Grid,
     a0_jac: np.ndarray,
     max_iter: int,
@@ -327,7 +328,7 @@ def continuation(
     """Newton by continuation in ``eps`` (``eps/4, eps/2, 3 eps/4, eps``) for failed points."""
     grid = m if isinstance(m, Grid) else grid_for((m - 1) // 2, False)
     ref = _ref(dyn.size, dyn.n, a_ref)[:, None, :]
-    eps_full = dyn.p["eps"] if hasattr(dyn, "p") else dyn.params["eps"]
+    eps_full = dyn.eps
     a = None
     nfev = 0
     prev = 1.0

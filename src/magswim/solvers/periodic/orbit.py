@@ -22,7 +22,7 @@ it needs no ODE integrator, and the whole batch advances in lock step with array
 the reasons it was chosen over shooting (see ``docs/performance.md`` for the measurements).
 The drift ``X = T mean_j xdot(s_j, a_j)`` is the trapezoid rule on a periodic analytic
 integrand: spectrally exact. For the two-link swimmer the Jacobian ``df/da`` is the closed-form
-derivative (:meth:`~magswim.model.shape_dynamics.TwoLinkShapeDynamics.evaluate_jacobian`);
+derivative (:meth:`~magswim.model.two_link.TwoLinkShapeDynamics.rates`);
 Newton stops when its step is below ``newton_tol`` or, in the quadratic regime, when the error
 left after the step (``~ step^3/previous^2``) is.
 
@@ -52,10 +52,11 @@ the physical ones, ``mu = exp(lambda T)`` (on ``hill_harmonics(K)`` harmonics); 
 scheme instead (exact for frozen coefficients and so stable for stiff problems). The tests check
 the two against each other and against Liouville's formula.
 
-Layout: the shape dynamics (closed-form two-link or generic N-link) is
-:mod:`magswim.model.shape_dynamics`; here are the spectral tools (``_spectral``), the batched Newton
-iteration and its continuation (``_newton``), the Floquet multipliers (``_floquet``), the result
-(:mod:`~magswim.solvers.periodic.result`) and this driver.
+Layout: the solver sees the model through the shape-dynamics contract alone
+(:class:`~magswim.model.shape_contract.ShapeDynamics`, chosen by
+:func:`magswim.model.shape_dynamics.shape_dynamics`); here are the spectral tools
+(``_spectral``), the batched Newton iteration and its continuation (``_newton``), the Floquet
+multipliers (``_floquet``), the result (:mod:`~magswim.solvers.periodic.result`) and this driver.
 """
 
 from __future__ import annotations
@@ -68,12 +69,10 @@ import numpy as np
 from magswim import _validation as check
 from magswim.errors import ParameterError, SolverStatus
 from magswim.model.chain import ChainModel
+from magswim.model.shape_contract import ShapeDynamics
 from magswim.model.shape_dynamics import (
-    GenericShapeDynamics,
-    TwoLinkShapeDynamics,
     linearly_stable,
     shape_dynamics,
-    shape_jacobian,
     straight_state_eigenvalues,
 )
 from magswim.solvers.periodic._floquet import hill_multipliers, magnus_multipliers
@@ -183,31 +182,30 @@ def _subset(dyn, idx: np.ndarray):  # noqa: ANN001, ANN202
     return dyn.subset(idx)
 
 
-def _half_wave_symmetric(dyn) -> bool:  # noqa: ANN001
+def _half_wave_symmetric(dyn: ShapeDynamics) -> bool:
     """Whether the orbits have the half-wave symmetry ``a(s + pi) - a_ref = -(a(s) - a_ref)``.
 
     In the paper's field ``B = b_x (1, eps sin s)`` the phase shift ``s -> s + pi`` is the mirror
     image ``y -> -y`` of the field, under which ``(theta, phi) -> -(theta, phi)`` (``theta``
     modulo ``2 pi``) and ``f(s + pi, -a) = -f(s, a)``: the orbit that continues the straight
     state (``a_ref = 0`` or ``(pi, 0)``, both mirror-invariant) is antisymmetric. Waveform fields
-    and N-link chains (any joint law) use the full period."""
-    if isinstance(dyn, TwoLinkShapeDynamics):
-        return dyn.wave is None
-    return isinstance(dyn, GenericShapeDynamics) and dyn.model is None and dyn.wave is None
+    and N-link chains (any joint law) use the full period (``paper_field`` is ``False``)."""
+    return dyn.paper_field
 
 
-def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
+def _straight_state(dyn: ShapeDynamics, work: _Work) -> tuple[np.ndarray, np.ndarray]:
     """Linearise about the straight state: the unstable points (eq. 5 violated) and the
     Jacobian ``A`` per point, which the linear-response guess uses.
 
-    Two-link swimmer in the paper's field: the closed form at ``a = 0``
-    (:meth:`TwoLinkShapeDynamics.straight_state`) gives both ``A`` and the unit-field rates ``g``
-    of the linear-response guess (kept in ``work.g_unit``); where a point is not stable about
-    ``a = 0`` the general path below runs."""
-    if isinstance(dyn, TwoLinkShapeDynamics) and dyn.wave is None and np.all(dyn.p["b_x"] > 0):
+    An evaluator with a closed form at ``a = 0`` in the paper's field
+    (:meth:`~magswim.model.shape_contract.ShapeDynamics.straight_state`) gives both ``A`` and the
+    unit-field rates ``g`` of the linear-response guess (kept in ``work.g_unit``); where a point
+    is not stable about ``a = 0`` the general path below runs."""
+    closed = dyn.straight_state() if dyn.paper_field and np.all(dyn.b_x > 0) else None
+    if closed is not None:
         P = work.P
-        a0_jac, g_unit = dyn.straight_state()
-        if np.all(linearly_stable(None, a0_jac)):  # type: ignore[arg-type]
+        a0_jac, g_unit = closed
+        if np.all(linearly_stable(None, a0_jac)):
             work.g_unit = g_unit
             work.nfev += P * (work.n + 1)
             return np.zeros(P, dtype=bool), a0_jac
@@ -232,7 +230,7 @@ def _straight_state(dyn, work: _Work) -> tuple[np.ndarray, np.ndarray]:  # noqa:
     else:
         unstable = np.zeros(work.P, dtype=bool)
         zeros = np.zeros((work.P, 1, work.n))
-        a0_jac = shape_jacobian(dyn, np.zeros((work.P, 1)), zeros)[3][:, 0]
+        a0_jac = dyn.rates(np.zeros((work.P, 1)), zeros, jacobian=True).jacobian[:, 0]
     work.nfev += work.P * (work.n + 1)
     work.status[unstable] = SolverStatus.UNSTABLE_PARAMETERS
     return unstable, a0_jac
@@ -262,7 +260,7 @@ def _predict_level(c: np.ndarray, li: int, levels: tuple[int, ...], tail_tol: fl
 
 
 def _solve_levels(
-    dyn,  # noqa: ANN001
+    dyn: ShapeDynamics,
     work: _Work,
     todo: np.ndarray,
     a0_jac: np.ndarray,
@@ -279,7 +277,7 @@ def _solve_levels(
     spectral tail is below ``tail_tol`` (its nodes go into ``work.nodes``). A point not resolved
     at the first level jumps to the level predicted from its spectrum (:func:`_predict_level`),
     warm-started from its orbit; one not resolved there goes up one level at a time."""
-    batched = isinstance(dyn, TwoLinkShapeDynamics) or dyn.model is None
+    batched = dyn.eps is not None  # per-point amplitudes: continuation in eps
     sym = work.symmetric
     # pending[level index] = list of (point indices, coefficients or None for a linear guess)
     pending: dict[int, list[tuple[np.ndarray, np.ndarray | None]]] = {0: [(todo, None)]}
@@ -357,43 +355,44 @@ def _solve_levels(
             pending.setdefault(li + 1, []).append((todo[failed], None))
 
 
-def _drift(sub, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray):  # noqa: ANN001, ANN202
+def _drift(sub: ShapeDynamics, grid: Grid, a: np.ndarray, a_ref: np.ndarray, period: np.ndarray):  # noqa: ANN202
     """Displacements ``X, Y`` per cycle of orbits ``a`` (P, M, n), the scale ``T mean|integrand|``
     of the mean that gives ``X`` (for the cancellation test), the rounding error of ``X`` (machine
     epsilon times the sizes of the terms that cancel) and the Jacobian at the nodes.
 
-    Two-link closed form: ``X = oint (G_x(a) - G_x(a_ref)) . da`` with the spectral derivative
-    (see :meth:`TwoLinkShapeDynamics.lab_velocity_gain`): no O(eps) oscillation to cancel.
-    Otherwise ``X = T mean_j xdot_j`` (trapezoid rule, spectrally exact). On a half-wave
-    symmetric grid the integrand is the same on both halves (``xdot`` is mirror-invariant), so
-    the mean over the half period is the mean over the period, and ``Y = 0`` exactly (``ydot``
-    changes sign).
+    With a closed-form gain (``gain_form``): ``X = oint (G_x(a) - G_x(a_ref)) . da`` with the
+    spectral derivative (see :meth:`~magswim.model.shape_contract.ShapeDynamics.
+    lab_velocity_gain`): no O(eps) oscillation to cancel. Otherwise ``X = T mean_j xdot_j``
+    (trapezoid rule, spectrally exact). On a half-wave symmetric grid the integrand is the same
+    on both halves (``xdot`` is mirror-invariant), so the mean over the half period is the mean
+    over the period, and ``Y = 0`` exactly (``ydot`` changes sign).
     """
     s = grid.s[None, :] if a.shape[0] == 1 else np.broadcast_to(grid.s, (a.shape[0], grid.m))
-    if isinstance(sub, TwoLinkShapeDynamics):
-        jac, geometry = sub._evaluate_all(s, a, velocities=False)[3:]
+    if sub.gain_form:
+        r = sub.rates(s, a, jacobian=True, velocities=False, gains=True)
+        jac, gain_x = r.jacobian, r.gain_x
         adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
         if grid.symmetric:  # G(a_ref) = 0 and Y = 0: X alone, component by component
-            _, _, _, wxt, wxp, wyt, wyp, cth, sth = geometry[:9]
-            gx0, gx1 = sth * wyt - cth * wxt, sth * wyp - cth * wxp
-            ad0, ad1 = adot[..., 0], adot[..., 1]
-            xd = gx0 * ad0 + gx1 * ad1
+            ad = [adot[..., c] for c in range(adot.shape[-1])]
+            xd = gain_x[0] * ad[0]
+            size = np.abs(gain_x[0]) * np.abs(ad[0])
+            for gc, adc in zip(gain_x[1:], ad[1:], strict=True):
+                xd = xd + gc * adc
+                size = size + np.abs(gc) * np.abs(adc)
             mean = np.add.reduce  # np.mean's sum, without its Python wrapper; / M below
             X = period * (mean(xd, 1) / grid.m)
-            rounding = period * (
-                mean(np.abs(gx0) * np.abs(ad0) + np.abs(gx1) * np.abs(ad1), 1) / grid.m
-            )
+            rounding = period * (mean(size, 1) / grid.m)
             scale = period * (mean(np.abs(xd), 1) / grid.m)
             return X, np.zeros_like(X), scale, np.finfo(float).eps * rounding, jac
-        gx, gy = sub.gain_from_geometry(geometry)
-        if not grid.symmetric:  # G(a_ref) = 0 by the mirror symmetry of the straight state
-            gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
-            gx, gy = gx - gx0, gy - gy0
+        # G(a_ref) is not 0 off the mirror symmetry of the straight state: subtracted
+        gx0, gy0 = sub.lab_velocity_gain(np.asarray(a_ref)[:, None, :])
+        gx = np.stack(gain_x, axis=-1) - gx0
+        gy = np.stack(r.gain_y, axis=-1) - gy0
         xd = np.sum(gx * adot, axis=-1)
         yd = np.sum(gy * adot, axis=-1)
         rounding = period * np.mean(np.sum(np.abs(gx) * np.abs(adot), axis=-1), axis=1)
     else:
-        f, xd, yd, jac = shape_jacobian(sub, s, a)
+        _, jac, xd, yd = sub.rates(s, a, jacobian=True)[:4]
         rounding = period * np.mean(np.abs(xd), axis=1)
     X = period * np.mean(xd, axis=1)
     Y = np.zeros_like(X) if grid.symmetric else period * np.mean(yd, axis=1)
@@ -414,19 +413,8 @@ def hill_harmonics(k: int) -> int:
     return max(min(8, k), k // 2)
 
 
-def _length_scale(dyn) -> np.ndarray:  # noqa: ANN001
-    """``eps^2 l`` per point: the natural size of ``X`` (for the absolute accuracy floor)."""
-    if isinstance(dyn, TwoLinkShapeDynamics):
-        return dyn.p["eps"] ** 2 * 0.5 * (dyn.p["l1"] + dyn.p["l2"])
-    if getattr(dyn, "model", None) is not None:
-        eps = float(getattr(dyn.model.field, "eps", 1.0))
-        return np.full(dyn.size, eps**2 * float(np.mean(dyn.model.lengths)))
-    p = dyn.params
-    return p["eps"] ** 2 * 0.5 * (p["l1"] + p["l2"])
-
-
 def _drift_and_stability(  # noqa: ANN202
-    dyn,  # noqa: ANN001
+    dyn: ShapeDynamics,
     work: _Work,
     floquet: str,
     floquet_steps: int | None,
@@ -445,7 +433,7 @@ def _drift_and_stability(  # noqa: ANN202
     Y = np.full(P, np.nan)
     coeffs = np.zeros((P, work.k_max + 1, n), dtype=complex)
     mult = np.full((P, n), np.nan + 0j)
-    lscale = _length_scale(dyn)
+    lscale = dyn.length_scale()
     by_level: dict[int, list[int]] = {}
     for i in work.nodes:
         by_level.setdefault(int(work.n_harmonics[i]), []).append(i)
@@ -494,7 +482,8 @@ def _drift_and_stability(  # noqa: ANN202
                 jh = jac[:, :: grid.m // gh.m]
             elif gh.k < grid.k:
                 ah = grid.resample(a, ref, gh)
-                jh = shape_jacobian(sub, np.broadcast_to(gh.s, (pts_a.size, gh.m)), ah)[3]
+                sh = np.broadcast_to(gh.s, (pts_a.size, gh.m))
+                jh = sub.rates(sh, ah, jacobian=True).jacobian
                 work.nfev += pts_a.size * gh.m * (n + 1)
             big = newton_matrix(operator_for(gh.k, gh.symmetric, n), sub.omega, jh)
             mu = hill_multipliers(big, sub.omega, gh)
@@ -643,8 +632,8 @@ def periodic_orbit(
     )
 
 
-def _solve_flat(  # noqa: PLR0913
-    dyn,  # noqa: ANN001
+def _solve_flat(
+    dyn: ShapeDynamics,
     gc: np.ndarray | None,
     *,
     levels: tuple[int, ...],

@@ -22,7 +22,7 @@ orbit's ``K`` (to rounding and the solver's Newton tolerance).
 
 * waveform coefficients (``bx_mean, bx_cos_n, bx_sin_n, by_mean, by_cos_n, by_sin_n``, in units
   of ``b_x``): the shape rates are affine in the field, ``f = f_0(a) + F_x(a) b_x(s) +
-  F_y(a) b_y(s)`` (:meth:`evaluate_with_field` with unit fields gives ``F_x, F_y``), so
+  F_y(a) b_y(s)`` (the rates in unit fields, ``rates(field=...)``, give ``F_x, F_y``), so
   ``df/dc = b_x F_y(a_j) sin(n s_j)`` for ``c = by_sin_n`` and likewise for the others;
 * ``omega``: the field is a function of the phase ``s`` only, so ``dR/domega = D a``;
 * ``eps``: it scales the oscillating part of the field (``by_sin_1`` for the paper's field);
@@ -43,7 +43,8 @@ import numpy as np
 
 from magswim.errors import ParameterError
 from magswim.model.chain import ChainModel
-from magswim.model.shape_dynamics import TwoLinkShapeDynamics, shape_dynamics
+from magswim.model.shape_contract import ShapeDynamics
+from magswim.model.shape_dynamics import shape_dynamics
 from magswim.parameters.field import FourierField, OscillatingField
 from magswim.solvers.periodic._spectral import fourier_diff_matrix
 from magswim.solvers.periodic.orbit import periodic_orbit
@@ -126,28 +127,30 @@ def _nodes(orbit_coeffs: np.ndarray, k: int) -> np.ndarray:
     return np.fft.irfft(orbit_coeffs[:, : k + 1] * m, n=m, axis=1)
 
 
-def _field_responses(dyn, a: np.ndarray) -> tuple[np.ndarray, ...]:  # noqa: ANN001
+def _field_responses(dyn: ShapeDynamics, a: np.ndarray) -> tuple[np.ndarray, ...]:
     """``f_0, F_x, F_y`` (P, M, n) and ``x_0, X_x, X_y`` (P, M): the shape rates and the lab
     x velocity are affine in the field, ``f = f_0 + F_x b_x + F_y b_y``."""
     zero = np.zeros(a.shape[:2])
     one = np.ones(a.shape[:2])
-    f0, x0, _ = dyn.evaluate_with_field(a, zero, zero)
-    f1, x1, _ = dyn.evaluate_with_field(a, one, zero)
-    f2, x2, _ = dyn.evaluate_with_field(a, zero, one)
+    f0, _, x0 = dyn.rates(None, a, field=(zero, zero))[:3]
+    f1, _, x1 = dyn.rates(None, a, field=(one, zero))[:3]
+    f2, _, x2 = dyn.rates(None, a, field=(zero, one))[:3]
     return f0, f1 - f0, f2 - f0, x0, x1 - x0, x2 - x0
 
 
-def _state_jacobians(dyn, s: np.ndarray, a: np.ndarray):  # noqa: ANN001, ANN202
+def _state_jacobians(dyn: ShapeDynamics, s: np.ndarray, a: np.ndarray):  # noqa: ANN202
     """``df/da`` (P, M, n, n) and the derivative of the x integrand with respect to ``a``:
-    ``dG_x/da`` (P, M, n, n) for the two-link line integral, ``dxdot/da`` (P, M, n) otherwise."""
+    ``dG_x/da`` (P, M, n, n) for the line integral of a closed-form gain, ``dxdot/da`` (P, M, n)
+    otherwise. By a complex step where the evaluator takes complex states, else by central
+    differences."""
     n = a.shape[-1]
-    if isinstance(dyn, TwoLinkShapeDynamics):
+    if dyn.gain_form and dyn.complex_step:
         h = 1e-30
         jf, jg = [], []
         for c in range(n):
             z = a.astype(complex)
             z[..., c] += 1j * h
-            jf.append(dyn.evaluate(s, z)[0].imag / h)
+            jf.append(dyn.rates(s, z, velocities=False).rates.imag / h)
             jg.append(dyn.lab_velocity_gain(z)[0].imag / h)
         return np.stack(jf, axis=-1), np.stack(jg, axis=-1)
     jf, jx = [], []
@@ -156,17 +159,18 @@ def _state_jacobians(dyn, s: np.ndarray, a: np.ndarray):  # noqa: ANN001, ANN202
         ap, am = a.copy(), a.copy()
         ap[..., c] += step
         am[..., c] -= step
-        fp, xp, _ = dyn.evaluate(s, ap)
-        fm, xm, _ = dyn.evaluate(s, am)
+        fp, _, xp = dyn.rates(s, ap)[:3]
+        fm, _, xm = dyn.rates(s, am)[:3]
         jf.append((fp - fm) / (2 * step[..., None]))
         jx.append((xp - xm) / (2 * step))
     return np.stack(jf, axis=-1), np.stack(jx, axis=-1)
 
 
-def _param_rates(dyn, s: np.ndarray, a: np.ndarray, name: str, value: float):  # noqa: ANN001, ANN202
-    """``f`` with the two-link parameter ``name`` set to ``value`` (affine in it)."""
-    p = {**dyn.p, name: np.full(dyn.size, value)}
-    return TwoLinkShapeDynamics(dyn.wave, **p).evaluate(s, a)[0]
+def _param_rates(dyn: ShapeDynamics, s: np.ndarray, a: np.ndarray, name: str, value: float):  # noqa: ANN202
+    """``f`` with the parameter ``name`` (of ``dyn.parameter_names``) set to ``value`` (the
+    rates are affine in it)."""
+    d = dyn.with_parameter(name, np.full(dyn.size, value))
+    return d.rates(s, a, velocities=False).rates
 
 
 def orbit_sensitivity(
@@ -218,9 +222,10 @@ def orbit_sensitivity(
     H = max(coef["by_sin"].shape[-1], 1) if harmonics is None else int(harmonics)
     if H < 1:
         raise ParameterError("harmonics", harmonics, "an integer >= 1")
-    two_link = isinstance(dyn, TwoLinkShapeDynamics)
-    dimless = two_link and getattr(model, "dimensionless_parameters", None) is not None
-    names = ["omega", "bx_mean", "by_mean"] + (["k", "h1", "h2"] if two_link else [])
+    two_link = dyn.gain_form  # X is the line integral of a closed-form gain
+    affine = list(dyn.parameter_names)
+    dimless = "k" in affine and getattr(model, "dimensionless_parameters", None) is not None
+    names = ["omega", "bx_mean", "by_mean"] + affine
     names += ["alpha", "beta"] if dimless else []
     dX = {k: np.full(P, np.nan) for k in names}
     for k in ("bx_cos", "bx_sin", "by_cos", "by_sin"):
@@ -233,7 +238,7 @@ def orbit_sensitivity(
     for k in np.unique(kh[ok]):
         pts = np.flatnonzero(ok & (kh == k))
         m = 2 * int(k) + 1
-        sub = dyn.subset(pts) if two_link else dyn
+        sub = dyn.subset(pts)
         a = _nodes(coeffs[pts], int(k))
         s = np.broadcast_to(2 * np.pi * np.arange(m) / m, (pts.size, m))
         d = fourier_diff_matrix(m)
@@ -282,9 +287,9 @@ def orbit_sensitivity(
                     dX[key][pts] = vals[0]
                 else:
                     dX[key][pts] = np.stack(vals, axis=-1)
-        if two_link:
+        if affine:
             # f is affine in each of k, h1, h2 at fixed a: df/dp = f(p = 1) - f(p = 0)
-            for name in ("k", "h1", "h2"):
+            for name in affine:
                 d_f = _param_rates(sub, s, a, name, 1.0) - _param_rates(sub, s, a, name, 0.0)
                 dX[name][pts] = total(d_f)
         if dimless:  # k = alpha/16, h1 = beta (h2 = 1)
