@@ -177,3 +177,26 @@ def test_cli_animate_help_shows_defaults(capsys):
         metavar = flag.strip("-").upper().replace("-", "_")
         seg = text.split(f"{flag} {metavar} ", 1)[1].split(" --", 1)[0]
         assert f"default {default:g}" in seg, (flag, seg)
+
+
+def test_a_device_in_um_is_animated_in_um_without_offset():
+    from magswim.model.device import device_model
+    from magswim.parameters.device import load_device
+
+    d = load_device("example")
+    model = device_model(d, 14.6)  # SI: metres and seconds
+    data, _ = anim.animation_data(model, periods=0.5, frames_per_period=4)
+    um = anim.in_units(data, time_unit="ms", length_unit="um")
+    np.testing.assert_allclose(um.ends, data.ends * 1e6, rtol=1e-15)  # 1 m = 1e6 um
+    np.testing.assert_allclose(um.t, data.t * 1e3, rtol=1e-15)
+    scene = anim._Scene(data, time_unit="s", length_unit="um", dpi=60)
+    scene.update(2)
+    scene.fig.canvas.draw()
+    ax = scene.ax
+    assert ax.get_xlabel() == "$x$ [µm]" and ax.get_ylabel() == "$y$ [µm]"
+    assert ax.xaxis.get_offset_text().get_text() == ""
+    assert ax.yaxis.get_offset_text().get_text() == ""
+    # the view spans the swimmer in um: two 10 um links (devices/example.toml)
+    width = np.diff(ax.get_xlim())[0]
+    assert 20.0 <= width <= 60.0
+    assert scene.clock.get_text().endswith(" s")

@@ -45,7 +45,12 @@ FREQUENCY_FACTOR = 100.0
 
 @dataclass(frozen=True)
 class DesignResult:
-    """The result of :func:`design_device` (SI units; ``frequency`` in Hz)."""
+    """The result of :func:`design_device` (SI units; ``frequency`` in Hz).
+
+    ``frequency_range`` is the range [Hz] searched (the frequency bounds, under
+    ``max_frequency``), in which ``frequency_given``, the device's own best frequency, was found
+    too; ``values["frequency"]`` (when varied) is the one best frequency of the design.
+    """
 
     device: Device
     values: dict[str, float]
@@ -59,6 +64,7 @@ class DesignResult:
     robust: str | None = None
     V_nominal_optimum: float | None = None
     V_nominal_optimum_robust: float | None = None
+    frequency_range: tuple[float, float] | None = None
 
     @property
     def gain(self) -> float:
@@ -91,6 +97,8 @@ class DesignResult:
                       for k, v in self.gradient.items()},
             "evaluations": self.evaluations,
         }  # fmt: skip
+        if self.frequency_range is not None:
+            out["frequency_range_Hz"] = list(self.frequency_range)
         if self.spring is not None:
             out["spring_mechanism"] = {
                 "k_tilde": {"value": self.spring.k_tilde, "unit": "N/m"},
@@ -312,6 +320,9 @@ def design_device(
     if not V > 0:
         raise NumericalError("no stable swimming gait found within the bounds")
     # the device as given, at its own best frequency (within the same frequency range)
+    if "frequency" in vary:
+        k = vary.index("frequency")
+        f_lo, f_hi = float(space.lo[k]), float(space.hi[k])
     f_given, v_given = _best_frequency(device, f_lo, f_hi)
     # dV/dp at the optimum, central differences in the SI values (relative step 1e-4)
     names = list(values)
@@ -350,6 +361,7 @@ def design_device(
         robust=robust if tolerances else None,
         V_nominal_optimum=v_nom,
         V_nominal_optimum_robust=v_nom_robust,
+        frequency_range=(float(f_lo), float(f_hi)),
     )
 
 

@@ -29,6 +29,7 @@ from matplotlib.figure import Figure
 from magswim import _validation as check
 from magswim.errors import ParameterError
 from magswim.model.chain import ChainModel
+from magswim.parameters.device_units import si_factor, unit_label
 from magswim.plotting.style import COLORS, new_figure, style
 from magswim.solvers.integrate import Trajectory, simulate
 
@@ -145,12 +146,27 @@ def animation_data(
     return data, traj
 
 
+def in_units(data: AnimationData, *, time_unit: str, length_unit: str) -> AnimationData:
+    """``data`` in the display units: a physical unit (``"um"``, ``"ms"``) converts the model's
+    SI values, ``"l"`` and ``"t_m"`` (dimensionless models) leave them as they are."""
+    ft, fl = si_factor(time_unit), si_factor(length_unit)
+    if ft == 1.0 and fl == 1.0:
+        return data
+    return AnimationData(
+        t=data.t / ft, ends=data.ends / fl, field=data.field, trail=data.trail / fl
+    )
+
+
 class _Scene:
-    """The figure of one animation and :meth:`update`, which moves what changes to frame ``i``."""
+    """The figure of one animation and :meth:`update`, which moves what changes to frame ``i``.
+
+    ``time_unit`` and ``length_unit`` are the units shown (see :func:`in_units`): the labels
+    carry them (``µm``, no offset or scale factor on the axes)."""
 
     def __init__(self, data: AnimationData, *, time_unit: str, length_unit: str, dpi: int):
+        data = in_units(data, time_unit=time_unit, length_unit=length_unit)
         self.data = data
-        self.time_unit = time_unit
+        self.time_unit = unit_label(time_unit)
         fig, axes = new_figure(1, 1, width=FIGSIZE[0], height=FIGSIZE[1])
         fig.set_dpi(dpi)
         self.fig, ax = fig, axes[0][0]
@@ -166,8 +182,9 @@ class _Scene:
         pad = 0.15 * body
         self.lo, self.hi = lo - [pad, pad + 0.35 * body], hi + pad
         with style():
-            ax.set_xlabel(rf"$x$ [{length_unit}]")
-            ax.set_ylabel(rf"$y$ [{length_unit}]")
+            ax.set_xlabel(rf"$x$ [{unit_label(length_unit)}]")
+            ax.set_ylabel(rf"$y$ [{unit_label(length_unit)}]")
+            ax.ticklabel_format(useOffset=False, style="plain")
             colors = [COLORS[2], COLORS[1]] + COLORS[3:]
             self.links = [
                 ax.plot(
@@ -239,7 +256,7 @@ class _Scene:
         b = d.field[i] / self.bmax * self.arrow_len
         self.quiver.set_offsets(base[None, :])
         self.quiver.set_UVC([b[0]], [b[1]])
-        self.clock.set_text(f"t = {d.t[i]:.2f} {self.time_unit}")
+        self.clock.set_text(f"t = {d.t[i]:.4g} {self.time_unit}")
         return self.artists
 
 
@@ -419,7 +436,8 @@ def write_movie(
     dpi
         Resolution, in ``[20, 400]``; the frame is ``8 x 5`` in, i.e. ``8 dpi x 5 dpi`` px.
     time_unit, length_unit
-        Unit labels of the model's time and length.
+        Units shown: ``"t_m"``, ``"l"`` for a dimensionless model; for a model in SI units any
+        time and length unit (``"s"``, ``"um"``), to which the model's values are converted.
     """
     out = Path(out)
     suffix = out.suffix.lower()

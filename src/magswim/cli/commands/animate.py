@@ -20,7 +20,8 @@ DESCRIPTION = """\
 Integrate the equations of motion from q(0) = 0 and write an animation of the swimmer: the two
 links, the joint, the field vector B(t) and the trail of link 1's centre (the paper's
 supplementary movie). A .gif is written with Pillow; a .mp4 needs an ffmpeg executable.
-Times are shown in s (physical flags) or t_m (dimensionless flags).
+Times are shown in s and lengths in the unit of the link length (um for a 10 um link; a
+device file's own unit) with physical flags or a device, in t_m and l with dimensionless flags.
 
 examples:
   magswim animate --out movie.gif                       # the paper's Fig. 1 example
@@ -97,6 +98,16 @@ def run(args: argparse.Namespace) -> int:
     if not 20 <= args.dpi <= 400:
         raise ParameterError("--dpi", args.dpi, "an integer in [20, 400]")
     prob = problem_from_args(args)
+    length_unit, time_unit = "l", "t_m"
+    if prob.mode != "dimensionless":
+        from magswim.parameters import device_units as du
+
+        given = (
+            du.units_of_source(args.device).get("link1.length")
+            if getattr(args, "device", None)
+            else None
+        )
+        length_unit, time_unit = given or du.fitting_unit(prob.length, "length"), "s"
     start = time.perf_counter()
     movie = anim.write_movie(
         prob.model,
@@ -106,8 +117,8 @@ def run(args: argparse.Namespace) -> int:
         transient_periods=args.transient_periods,
         fps=args.fps,
         dpi=args.dpi,
-        time_unit="t_m" if prob.mode == "dimensionless" else "s",
-        length_unit="l" if prob.mode == "dimensionless" else "m",
+        time_unit=time_unit,
+        length_unit=length_unit,
     )
     render = time.perf_counter() - start
     summary = {

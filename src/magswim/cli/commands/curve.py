@@ -49,10 +49,13 @@ def run(args: argparse.Namespace) -> int:
     best = curve.best
     files = []
     if out is not None:
+        from magswim.parameters.device_units import display_units, units_of_source
         from magswim.plotting.device_plots import write_curve_plot
 
         out.mkdir(exist_ok=True)
-        files = [curve.write_csv(out / "curve.csv"), *write_curve_plot(curve, out / "curve.png")]
+        units = display_units(device, units_of_source(args.device))
+        plot = write_curve_plot(curve, out / "curve.png", units=units)
+        files = [curve.write_csv(out / "curve.csv"), *plot]
     if args.json:
         ok = curve.ok
         print_json(

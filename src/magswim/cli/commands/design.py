@@ -57,8 +57,6 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from magswim import _validation as check
     from magswim.design.device_design import design_device
 
@@ -77,15 +75,7 @@ def run(args: argparse.Namespace) -> int:
     )
     files = []
     if out is not None:
-        from magswim.design.curve import device_curve
-        from magswim.plotting.device_plots import write_curve_plot
-
-        out.mkdir(exist_ok=True)
-        toml = out / "designed.toml"
-        toml.write_text(res.device.to_toml(), encoding="utf-8")
-        f0 = res.device.field.frequency or res.frequency_given
-        curve = device_curve(res.device, np.geomspace(f0 / 30, f0 * 30, 120))
-        files = [toml, *write_curve_plot(curve, out / "curve.png")]
+        files = _write_outputs(args, device, res, out)
     if args.json:
         print_json(res.as_json() | {"files": [str(p) for p in files]})
         return 0
@@ -116,3 +106,51 @@ def run(args: argparse.Namespace) -> int:
     for p in files:
         print(f"wrote {p}")
     return 0
+
+
+def _write_outputs(args: argparse.Namespace, device, res, out) -> list:  # noqa: ANN001
+    """designed.toml (its own name, description and provenance, in the input file's units) and
+    curve.png/.pdf: the designed and the starting device over the searched frequency range, the
+    design's one best frequency marked."""
+    import shlex
+
+    import numpy as np
+
+    from magswim.design.curve import device_curve
+    from magswim.parameters.device_units import (
+        derived_device,
+        device_toml,
+        display_units,
+        units_of_source,
+    )
+    from magswim.plotting.device_plots import write_curve_plot
+
+    out.mkdir(exist_ok=True)
+    file_units = units_of_source(args.device)
+    flags = [("--device", args.device), ("--vary", args.vary)]
+    flags += [("--bounds", " ".join(args.bounds or ())), ("--max-frequency", args.max_frequency)]
+    flags += [("--tolerance", " ".join(args.tolerance or ()))]
+    flags += [("--robust", args.robust)] if args.tolerance else []
+    how = "designed by magswim design " + " ".join(
+        f"{k} {shlex.quote(str(v))}" for k, v in flags if v
+    )
+    designed = derived_device(res.device, start=device, how=how, changed=list(res.values))
+    toml = out / "designed.toml"
+    toml.write_text(device_toml(designed, file_units), encoding="utf-8")
+    f_lo, f_hi = res.frequency_range
+    f_op = res.values.get("frequency", designed.field.frequency)
+    grid = np.geomspace(f_lo, f_hi, 120)
+    if f_op is not None:
+        grid = np.unique(np.append(grid, f_op))
+    curve = device_curve(designed, grid)
+    start = device_curve(device, grid)
+    best = None
+    if f_op is not None:
+        i = int(np.searchsorted(grid, f_op))
+        best = (float(grid[i]), float(curve.V_m_per_s[i]))
+    files = write_curve_plot(
+        curve, out / "curve.png", units=display_units(device, file_units), best=best,
+        best_label="design", start=start, start_best=(res.frequency_given, res.V_given),
+        title=f"{designed.name}: speed V(f) at eps = {designed.field.eps:.3g}",
+    )  # fmt: skip
+    return [toml, *files]

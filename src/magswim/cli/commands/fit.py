@@ -58,15 +58,22 @@ def run(args: argparse.Namespace) -> int:
     res = fit_device(device, data, free, profile=not args.no_profile)
     files = []
     if out is not None:
+        from pathlib import Path
+
+        from magswim.parameters import device_units as du
         from magswim.plotting.device_plots import write_fit_plot
 
         out.mkdir(exist_ok=True)
         toml = out / "fitted.toml"
-        toml.write_text(res.device.to_toml(), encoding="utf-8")
+        file_units = du.units_of_source(args.device)
+        fitted = du.derived_device(res.device, start=device, changed=free,
+                                   how=f"fitted to {Path(args.data).name}")  # fmt: skip
+        toml.write_text(du.device_toml(fitted, file_units), encoding="utf-8")
         f = data.frequency
         fine = np.geomspace(f.min() / 1.5, f.max() * 1.5, 120)
         v, band = res.predict(fine)
-        files = [toml, *write_fit_plot(res, fine, v, band, out / "fit.png")]
+        units = du.display_units(device, file_units)
+        files = [toml, *write_fit_plot(res, fine, v, band, out / "fit.png", units=units)]
     if args.json:
         print_json(res.as_json() | {"files": [str(p) for p in files]})
         return 0

@@ -218,7 +218,7 @@ def run(args: argparse.Namespace) -> int:
                   "b_x": "T", "t_m": "s", "l": "m"}  # fmt: skip
     files = []
     if out_dir is not None:
-        files = write_outputs(opt, out_dir, device)
+        files = write_outputs(opt, out_dir, device, args.device)
     res["units"] = units
     if args.json:
         print_json(res | {"files": [str(p) for p in files]})
@@ -261,78 +261,14 @@ def _print_text(opt, res: dict, device) -> None:  # noqa: ANN001
     print(f"  ({opt.evaluations} periodic solves; {opt.message})")
 
 
-def write_outputs(opt, out_dir, device) -> list:  # noqa: ANN001
-    """Figures of the waveform and the gait, an animation and a CSV of the waveform."""
-    import numpy as np
+def write_outputs(opt, out_dir, device, source=None) -> list:  # noqa: ANN001
+    """Figures of the waveform and the gait, an animation and a CSV of the waveform (in the
+    device file's units: :mod:`magswim.plotting.waveform_plots`)."""
+    from magswim.plotting.waveform_plots import write_waveform_outputs
 
-    from magswim.design.waveform import waveform_field, waveform_swimmer
-    from magswim.plotting import animation as anim
-    from magswim.plotting.style import COLORS, new_figure, save
-    from magswim.solvers import periodic_orbit, simulate
+    units = None
+    if device is not None:
+        from magswim.parameters import device_units as du
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    sw = waveform_swimmer(None if device else opt.alpha, None if device else opt.beta, device)
-    b_x = sw.b_x
-    amp = opt.eps_max if opt.max_field is None else math.sqrt(opt.max_field**2 - 1)
-    fields = {
-        "optimal": opt.field(b_x),
-        "sinusoid": waveform_field(b_x, opt.omega_sinusoid / opt.t_m, [0.0], [amp]),
-    }
-    phase = np.linspace(0, 1, 401)
-    files = []
-    # the waveform over one period
-    fig, ax = new_figure(width=5.0, height=2.8)
-    a = ax[0, 0]
-    comps = {k: f.components(2 * np.pi * phase) for k, f in fields.items()}
-    a.plot(phase, comps["optimal"][1], label=f"optimal b_y (H = {opt.harmonics})")
-    a.plot(phase, comps["sinusoid"][1], "--", label="best sinusoid b_y")
-    if opt.vary_bx:
-        a.plot(phase, comps["optimal"][0], label="optimal b_x")
-    if opt.constraint == "peak" and not opt.vary_bx:
-        for sgn in (1, -1):
-            a.axhline(sgn * opt.eps_max, color="0.5", lw=0.8, ls=":")
-    a.set_xlabel("t/T (one period of each)")
-    a.set_ylabel("field / b_x")
-    a.set_title(f"gain {opt.gain:.3f} over the sinusoid ({opt.constraint} limit)")
-    a.legend(loc="lower left")
-    files += save(fig, out_dir / "waveform.png")
-    # the gait over one period: theta, phi_j and x, from the periodic orbit
-    fig, axes = new_figure(ncols=1, nrows=2, width=5.0, height=4.2)
-    for k, f in fields.items():
-        model = sw.model_for(f)
-        orbit = periodic_orbit(model)
-        period = float(orbit.period)
-        a0 = orbit.shape_at(0.0)
-        traj = simulate(model, period, np.concatenate([[0.0, 0.0], a0]),
-                        t_eval=phase * period, n_eval=None)  # fmt: skip
-        q = traj.q
-        ls = "-" if k == "optimal" else "--"
-        axes[0, 0].plot(phase, q[:, 2], ls, color=COLORS[0], label=f"theta ({k})")
-        for j in range(3, q.shape[1]):
-            axes[0, 0].plot(phase, q[:, j], ls, color=COLORS[j - 2], label=f"phi_{j - 2} ({k})")
-        axes[1, 0].plot(phase, q[:, 0] / sw.length, ls, color=COLORS[0], label=f"x ({k})")
-    axes[0, 0].set_ylabel("angle [rad]")
-    axes[0, 0].legend(fontsize=6, ncol=2)
-    axes[1, 0].set_xlabel("t/T")
-    axes[1, 0].set_ylabel("x [l]" if device is None else "x [link length]")
-    axes[0, 0].set_title("one period: optimal (solid), sinusoid (dashed)")
-    axes[1, 0].legend(fontsize=7)
-    files += save(fig, out_dir / "gait.png")
-    # an animation of the optimal waveform (two periods)
-    movie = anim.write_movie(
-        sw.model_for(fields["optimal"]), out_dir / "animation.gif", periods=2,
-        frames_per_period=30, dpi=60, time_unit="t_m" if device is None else "s",
-        length_unit="l" if device is None else "m",
-    )  # fmt: skip
-    files.append(movie.path)
-    # the waveform as a table
-    csv = out_dir / "waveform.csv"
-    s = 2 * np.pi * phase[:-1]
-    bx, by = fields["optimal"].components(s)
-    by_sin = fields["sinusoid"].components(s)[1]
-    rows = ["t_over_T,b_x_over_b_x,b_y_over_b_x,sinusoid_b_y_over_b_x"]
-    rows += [f"{p:.6f},{x:.12g},{y:.12g},{z:.12g}" for p, x, y, z in
-             zip(phase[:-1], np.broadcast_to(bx, s.shape), by, by_sin, strict=True)]  # fmt: skip
-    csv.write_text("\n".join(rows) + "\n", encoding="utf-8")
-    files.append(csv)
-    return files
+        units = du.display_units(device, du.units_of_source(source) if source else None)
+    return write_waveform_outputs(opt, out_dir, device, units)
