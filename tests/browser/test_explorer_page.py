@@ -139,10 +139,14 @@ def test_slider_changes_numbers_as_the_cli(page) -> None:  # noqa: ANN001
     assert float(shown["V_norm"]) == pytest.approx(expected["V_norm"], rel=DISPLAY_RTOL)
     assert float(shown["V_norm"]) != pytest.approx(float(old_v), rel=1e-4)
     # the plots in the browser moved too: the map's and the curve's current point
-    assert bokeh_data(page, "magswim-map-point")["alpha"] == [float(shown["alpha"])]
+    # the groups are shown to 5 significant digits (relative rounding <= 5e-5); a dragged
+    # slider's value is a multiple of its step 0.1 up to float noise, so the CLI above ran at
+    # the same point to 1e-15
+    shown_alpha = float(shown["alpha"])
+    assert bokeh_data(page, "magswim-map-point")["alpha"] == [pytest.approx(shown_alpha, rel=1e-4)]
     point = bokeh_data(page, "magswim-curve-point")
-    assert point["omega"] == [float(shown["omega"])]
-    assert point["V"][0] == pytest.approx(float(shown["V_norm"]), rel=DISPLAY_RTOL)
+    assert point["x"] == [pytest.approx(float(shown["omega"]), rel=1e-4)]  # 5 digits shown
+    assert point["y"][0] == pytest.approx(float(shown["V_norm"]), rel=DISPLAY_RTOL)
     assert len(bokeh_data(page, "magswim-frames")["t"]) > 2
 
 

@@ -68,3 +68,24 @@ def test_help_names_the_flags(capsys) -> None:
     assert exc.value.code == 0
     for flag in ("--port", "--device", "--no-browser", "--address", "--frequency"):
         assert flag in out
+
+
+def test_without_panel_the_error_says_how_to_install_it(capsys, monkeypatch) -> None:
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "panel" else real(name, *a)
+    )
+    code = main(["explore", "--no-browser"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert err.strip() == (
+        "magswim: error: the explorer needs panel, which is not installed: "
+        'install it with pip install "magswim[explore]"'
+    )
+    import magswim.explorer
+    from magswim.errors import MagswimError
+
+    with pytest.raises(MagswimError, match=r"magswim\[explore\]"):
+        magswim.explorer.app()

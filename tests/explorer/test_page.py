@@ -30,7 +30,8 @@ def test_a_widget_change_updates_the_numbers() -> None:
     assert ex.snapshot.point.V_norm == pytest.approx(ref.V_norm, rel=1e-12)
     assert f"{ref.V_norm:.8g}" in ex.numbers.object
     assert list(ex.map_point.data["alpha"]) == [3.0]
-    assert list(ex.curve_point.data["omega"]) == [2.2]
+    assert list(ex.curve_point.data["x"]) == [2.2]  # dimensionless: omega t_m
+    assert list(ex.curve_point.data["y"]) == [ex.snapshot.point.V_norm]
 
 
 def test_invalid_input_is_a_message_and_the_last_plots_stay() -> None:
@@ -70,3 +71,40 @@ def test_stale_updates_are_dropped() -> None:
     # only the newest input was computed, and it is what the page shows
     assert ex.updates == start + 1
     assert ex.snapshot.inputs.alpha == 5.5
+
+
+def test_physical_mode_draws_hz_um_per_s_and_um() -> None:
+    import math
+
+    ex = Explorer("example", frequency=10.0)
+    snap = ex.snapshot
+    # the curve's current point is the device's frequency and speed, in Hz and um/s
+    assert list(ex.curve_point.data["x"]) == pytest.approx([10.0], rel=1e-12)
+    assert list(ex.curve_point.data["y"]) == pytest.approx([snap.point.V_m_per_s * 1e6], rel=1e-12)
+    assert ex.curve_fig.xaxis[0].axis_label == "field frequency f [Hz]"
+    assert ex.curve_fig.yaxis[0].axis_label == "mean speed V [µm/s]"
+    # the curve's x: omega/(2 pi t_m) with t_m = 0.04 s (docs/units.md)
+    omega = ex.snapshot.curve.omega
+    assert list(ex.curve_src.data["x"]) == pytest.approx(list(omega / (2 * math.pi * 0.04)))
+    # the swimmer in um: the link ends are 10 um apart (devices/example.toml: 10 um links)
+    assert ex.swimmer_fig.xaxis[0].axis_label == "x [µm]"
+    xs, ys = ex.links_src.data["xs"][0], ex.links_src.data["ys"][0]
+    assert math.hypot(xs[1] - xs[0], ys[1] - ys[0]) == pytest.approx(10.0, rel=1e-9)
+    # back to dimensionless: the labels follow
+    ex.units.value = "dimensionless"
+    assert ex.curve_fig.xaxis[0].axis_label == "omega t_m"
+    assert ex.swimmer_fig.xaxis[0].axis_label == "x / l"
+    xs, ys = ex.links_src.data["xs"][0], ex.links_src.data["ys"][0]
+    assert math.hypot(xs[1] - xs[0], ys[1] - ys[0]) == pytest.approx(1.0, rel=1e-9)
+
+
+def test_numbers_are_formatted_and_legends_are_below_the_plots() -> None:
+    ex = Explorer("example", frequency=10.0)
+    html = ex.numbers.object
+    # omega t_m = 2 pi 10 Hz 0.04 s = 2.513274...: shown to 5 significant digits
+    assert 'data-key="omega" style="text-align:right;font-family:monospace">2.5133<' in html
+    assert ">6<" in html and ">0.2<" in html and ">0.8<" in html  # alpha, beta, eps
+    assert "V [µm/s]" in html and "[um" not in html
+    for fig in (ex.curve_fig, ex.map_fig, ex.swimmer_fig):
+        legends = [m for m in fig.below if type(m).__name__ == "Legend"]
+        assert legends and not [m for m in fig.center if type(m).__name__ == "Legend"]

@@ -9,11 +9,30 @@
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from magswim.errors import MagswimError
+
 if TYPE_CHECKING:  # pragma: no cover
     from magswim.parameters.device import Device
+
+
+#: What to run when Panel or Bokeh is missing.
+INSTALL_HINT = 'pip install "magswim[explore]"'
+
+
+def require_panel() -> None:
+    """Raise :class:`~magswim.errors.MagswimError` saying how to install the explorer's web
+    libraries (Panel, Bokeh) when one is missing."""
+    missing = [m for m in ("panel", "bokeh") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise MagswimError(
+            f"the explorer needs {' and '.join(missing)}, which "
+            f"{'is' if len(missing) == 1 else 'are'} not installed: "
+            f"install it with {INSTALL_HINT}"
+        )
 
 
 def app(device: Device | str | Path | None = None, **kwargs: Any) -> Any:  # noqa: ANN401
@@ -36,6 +55,7 @@ def app(device: Device | str | Path | None = None, **kwargs: Any) -> Any:  # noq
         magswim.explorer.app()                    # dimensionless: alpha, beta, eps, omega
         magswim.explorer.app("example")           # a device in physical units
     """
+    require_panel()
     from magswim.explorer.page import app as _app
 
     return _app(device, **kwargs)
@@ -44,9 +64,10 @@ def app(device: Device | str | Path | None = None, **kwargs: Any) -> Any:  # noq
 def serve(device: Device | str | Path | None = None, **kwargs: Any) -> None:  # noqa: ANN401
     """Serve the explorer (``port``, ``address``, ``show``, ``frequency``; see
     :func:`magswim.explorer.page.serve`) until interrupted."""
+    require_panel()
     from magswim.explorer.page import serve as _serve
 
     _serve(device, **kwargs)
 
 
-__all__ = ["app", "serve"]
+__all__ = ["INSTALL_HINT", "app", "require_panel", "serve"]

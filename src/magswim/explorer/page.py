@@ -16,35 +16,22 @@ from __future__ import annotations
 import asyncio
 import functools
 import html
-import math
 from pathlib import Path
 
-import numpy as np
 import panel as pn
-from bokeh.models import (
-    Arrow,
-    ColorBar,
-    ColumnDataSource,
-    CustomJS,
-    LinearColorMapper,
-    Range1d,
-    Span,
-    VeeHead,
-)
-from bokeh.palettes import Viridis256
-from bokeh.plotting import figure
+from bokeh.models import ColumnDataSource
 
 from magswim.errors import MagswimError, ParameterError
 from magswim.explorer import compute
+from magswim.explorer import figures as figs
+from magswim.explorer.numbers import numbers_html
 from magswim.parameters.device import Device, load_device
+from magswim.parameters.device_units import unit_label
 from magswim.parameters.quantities import format_quantity, to_si
-from magswim.plotting.style import COLORS
 
 #: Seconds an input must rest before the update starts (the newest change wins).
 DEBOUNCE_S = 0.03
 DEBOUNCE_MS = int(DEBOUNCE_S * 1000)
-#: Milliseconds between animation frames (played in the browser, no server round trip).
-FRAME_INTERVAL_MS = 80
 #: The device whose values fill the physical inputs when none is given.
 DEFAULT_DEVICE = "example"
 #: The dimensionless point shown first: case I's optimum alpha = 5 at eps = 0.4, omega = 2.2.
@@ -62,37 +49,6 @@ PHYSICAL_INPUTS = (
 )
 #: How each unit is written in the inputs.
 _UNIT_TEXT = {"mPa*s": "mPa s", "A*m**2": "A m^2", "N*m": "N m"}
-
-
-_EMPTY_FRAMES = {k: [] for k in ("t", "cx", "cy", "bx", "by")}
-
-#: The animation, in the browser: a timer (one per page, kept on the frames' model) shows frame
-#: ``i`` of ``frames`` every FRAME_INTERVAL_MS: the links, the trail up to ``i``, the arrow.
-_ANIMATE_JS = """
-if (frames._magswim_timer === undefined) {
-  frames._magswim_i = 0;
-  frames._magswim_timer = setInterval(() => {
-    const d = frames.data;
-    const n = d.t.length;
-    if (frames._magswim_paused || n == 0) { return; }
-    const i = (frames._magswim_i + 1) % n;
-    frames._magswim_i = i;
-    const xs = [], ys = [];
-    for (let j = 0; ("xa" + j) in d; j++) {
-      xs.push([d["xa" + j][i], d["xb" + j][i]]);
-      ys.push([d["ya" + j][i], d["yb" + j][i]]);
-    }
-    links.data = {xs: xs, ys: ys, color: links.data.color};
-    trail.data = {x: Array.from(d.cx).slice(0, i + 1), y: Array.from(d.cy).slice(0, i + 1)};
-    const f = field.data;
-    field.data = {x0: f.x0, y0: f.y0, x1: [f.x0[0] + d.bx[i]], y1: [f.y0[0] + d.by[i]]};
-  }, INTERVAL);
-}
-""".replace("INTERVAL", str(FRAME_INTERVAL_MS))
-
-
-def _fmt(value: float, digits: int = 6) -> str:
-    return "n/a" if value is None or not math.isfinite(value) else f"{value:.{digits}g}"
 
 
 def _quantity_text(value: float, unit: str) -> str:
@@ -137,7 +93,7 @@ class Explorer:
             frequency = device.field.frequency or 10.0
         self.generation = 0
         self._doc = pn.state.curdoc  # the session's document when served
-        self._curve_shown: compute.Curve | None = None
+        self._curve_shown: tuple | None = None  # (the curve, its scales) drawn
         self.updates = 0
         self.snapshot: compute.Snapshot | None = None
         self.error: str = ""
@@ -176,7 +132,7 @@ class Explorer:
         self.physical_inputs = {}
         for path, label, _, unit in PHYSICAL_INPUTS:
             self.physical_inputs[path] = pn.widgets.TextInput(
-                label=f"{label} [{_UNIT_TEXT.get(unit, unit)}]",
+                label=f"{label} [{unit_label(_UNIT_TEXT.get(unit, unit))}]",
                 value=_quantity_text(self.device.get(path), unit),
                 css_classes=["magswim-input-" + path.replace(".", "-")],
             )
@@ -201,81 +157,26 @@ class Explorer:
 
     # ------------------------------------------------------------------ plots
     def _build_plots(self) -> None:
-        tools = "pan,wheel_zoom,box_zoom,reset,save"
-        # V(omega): exact and leading order, the current point
-        self.curve_src = ColumnDataSource(
-            dict(omega=[], exact=[], leading=[]), name="magswim-curve"
-        )
-        self.curve_point = ColumnDataSource(dict(omega=[], V=[]), name="magswim-curve-point")
-        p = figure(
-            title="V(omega): exact (periodic orbit) and leading order (eq. 8)",
-            x_axis_type="log", width=460, height=320, tools=tools,
-            x_axis_label="omega t_m", y_axis_label="V / (eps^2 l/t_m)",
-        )  # fmt: skip
-        p.line("omega", "exact", source=self.curve_src, color=COLORS[0], line_width=2,
-               legend_label="exact")  # fmt: skip
-        p.line("omega", "leading", source=self.curve_src, color=COLORS[1], line_width=2,
-               line_dash="dashed", legend_label="leading order")  # fmt: skip
-        p.scatter("omega", "V", source=self.curve_point, size=10, color=COLORS[6],
-                  legend_label="current point")  # fmt: skip
-        self.curve_span = Span(dimension="height", line_color="grey", line_dash="dotted")
-        p.add_layout(self.curve_span)
-        p.legend.location = "top_left"
-        self.curve_fig = p
-        # the (alpha, beta) map of the leading-order V(omega_v), Fig. 3
-        m = compute.speed_map()
-        a0, a1 = compute.ALPHA_RANGE
-        b0, b1 = compute.BETA_RANGE
-        mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=0.09, nan_color="#bfbfbf")
-        q = figure(
-            title="leading-order V(omega_v), Fig. 3 (grey: outside eq. 5)",
-            width=460, height=320, x_range=(a0, a1), y_range=(b0, b1), tools=tools,
-            x_axis_label="alpha = t_m/t_k", y_axis_label="beta = h1/h2",
-        )  # fmt: skip
-        q.image(image=[m.V], x=a0, y=b0, dw=a1 - a0, dh=b1 - b0, color_mapper=mapper)
-        q.add_layout(ColorBar(color_mapper=mapper, title="V/(eps^2 l/t_m)", width=8), "right")
-        markers = {"I": ("circle", COLORS[0]), "II": ("square", COLORS[3]),
-                   "III": ("star", COLORS[1])}  # fmt: skip
-        for case, (a, b, v) in m.optima.items():
-            marker, color = markers[case]
-            q.scatter([a], [b], marker=marker, size=14 if marker == "star" else 10, color=color,
-                      line_color="black", legend_label=f"{case}: {v:.4f}")  # fmt: skip
+        """The three figures (:mod:`magswim.explorer.figures`) and their data sources."""
+        self.curve_src = ColumnDataSource(dict(x=[], exact=[], leading=[]), name="magswim-curve")
+        self.curve_point = ColumnDataSource(dict(x=[], y=[]), name="magswim-curve-point")
+        self.curve_fig, self.curve_span = figs.curve_figure(self.curve_src, self.curve_point)
         self.map_point = ColumnDataSource(dict(alpha=[], beta=[]), name="magswim-map-point")
-        q.scatter("alpha", "beta", source=self.map_point, marker="x", size=16, line_width=3,
-                  color="red", legend_label="now")  # fmt: skip
-        q.legend.label_text_font_size = "8pt"
-        q.legend.orientation = "horizontal"
-        q.add_layout(q.legend[0], "below")
-        self.map_fig = q
-        # the swimmer over one period: links, joint, trail, field vector
+        self.map_fig = figs.map_figure(self.map_point)
         # one row per frame: t, link 1's centre (cx, cy), the arrow (bx, by) and, for each link
         # j, its end points (xa{j}, ya{j}) -> (xb{j}, yb{j}); flat arrays travel as binary
-        self.frames_src = ColumnDataSource(dict(_EMPTY_FRAMES), name="magswim-frames")
+        self.frames_src = ColumnDataSource(dict(figs.EMPTY_FRAMES), name="magswim-frames")
         self.links_src = ColumnDataSource(dict(xs=[], ys=[], color=[]), name="magswim-links")
         self.trail_src = ColumnDataSource(dict(x=[], y=[]))
         self.field_src = ColumnDataSource(dict(x0=[], y0=[], x1=[], y1=[]))
-        s = figure(
-            title="the swimmer over one period (link 1 blue, link 2 orange)",
-            width=460, height=320, tools=tools,
-            x_range=Range1d(-1.0, 2.0), y_range=Range1d(-1.0, 1.0),
-            x_axis_label="x / l", y_axis_label="y / l",
-        )  # fmt: skip
-        s.line("x", "y", source=self.trail_src, color=COLORS[2], line_width=2,
-               legend_label="trail of link 1's centre")  # fmt: skip
-        s.multi_line("xs", "ys", source=self.links_src, color="color", line_width=6)
-        s.add_layout(
-            Arrow(end=VeeHead(size=10, fill_color="black"), source=self.field_src,
-                  x_start="x0", y_start="y0", x_end="x1", y_end="y1", line_width=2)
-        )  # fmt: skip
-        s.legend.location = "bottom_right"
-        self.swimmer_fig = s
-        args = dict(frames=self.frames_src, links=self.links_src, trail=self.trail_src,
-                    field=self.field_src)  # fmt: skip
+        sources = dict(frames=self.frames_src, links=self.links_src, trail=self.trail_src,
+                       field=self.field_src)  # fmt: skip
+        self.swimmer_fig = figs.swimmer_figure(sources)
         # new frames from the server (and the page's load, see _loaded) start the timer
-        self.frames_src.js_on_change("data", CustomJS(args=args, code=_ANIMATE_JS))
-        self.play.jscallback(
-            args=args, value="frames._magswim_paused = !cb_obj.active;\n" + _ANIMATE_JS
-        )
+        self.frames_src.js_on_change("data", figs.animate_callback(sources))
+        toggle = "frames._magswim_paused = !cb_obj.active;\n" + figs.ANIMATE_JS
+        self.play.jscallback(args=sources, value=toggle)
+        self._scales: figs.Scales | None = None
         pn.state.onload(self._loaded)
 
     def _loaded(self) -> None:
@@ -400,100 +301,52 @@ class Explorer:
         self.error = ""
         self.message.visible = False
         i, p, c = snap.inputs, snap.point, snap.curve
-        self.numbers.object = _numbers_html(snap)
-        if c is not self._curve_shown:  # the curve is cached: unchanged when only omega moved
-            self.curve_src.data = dict(omega=c.omega, exact=c.exact, leading=c.leading)
-            self._curve_shown = c
-        self.curve_point.data = dict(omega=[i.omega], V=[p.V_norm])
-        self.curve_span.location = i.omega
+        self.numbers.object = numbers_html(snap)
+        sc = figs.scales(i)
+        self._apply_scales(sc)
+        shown, last = (c, sc.x_per_omega, sc.y_per_V_norm), self._curve_shown
+        if (
+            last is None or last[0] is not c or last[1:] != shown[1:]
+        ):  # the curve is cached: unchanged when only omega moved
+            self.curve_src.data = dict(x=c.omega * sc.x_per_omega, exact=c.exact * sc.y_per_V_norm,
+                                       leading=c.leading * sc.y_per_V_norm)  # fmt: skip
+            self._curve_shown = shown
+        self.curve_point.data = dict(x=[i.omega * sc.x_per_omega], y=[p.V_norm * sc.y_per_V_norm])
+        self.curve_span.location = i.omega * sc.x_per_omega
         self.map_point.data = dict(alpha=[i.alpha], beta=[i.beta])
-        self._apply_frames(snap.frames)
+        self._apply_frames(snap.frames, sc.per_l)
         if not self._served() and self.layout is not None:
             # Bokeh models changed directly reach a notebook's page only when pushed
             from panel.io.notebook import push_notebook
 
             push_notebook(self.layout)
 
-    def _apply_frames(self, fr: compute.Frames | None) -> None:
+    def _apply_scales(self, sc: figs.Scales) -> None:
+        """The axis labels of the point's units (Hz, µm/s, µm for a device; else the paper's)."""
+        if sc == self._scales:
+            return
+        self._scales = sc
+        self.curve_fig.xaxis.axis_label = sc.x_label
+        self.curve_fig.yaxis.axis_label = sc.y_label
+        length = sc.length_label
+        xl, yl = ("x / l", "y / l") if length == "l" else (f"x [{length}]", f"y [{length}]")
+        self.swimmer_fig.xaxis.axis_label = xl
+        self.swimmer_fig.yaxis.axis_label = yl
+
+    def _apply_frames(self, fr: compute.Frames | None, per_l: float = 1.0) -> None:
         if fr is None:
-            self.frames_src.data = dict(_EMPTY_FRAMES)
+            self.frames_src.data = dict(figs.EMPTY_FRAMES)
             self.links_src.data = dict(xs=[], ys=[], color=[])
             self.trail_src.data = dict(x=[], y=[])
             self.field_src.data = dict(x0=[], y0=[], x1=[], y1=[])
             return
-        ends = fr.ends  # (n, links, 2 ends, 2 coordinates)
-        n, nl = ends.shape[:2]
-        # the field arrow: B/b_x scaled to half a link, from a corner of the swimmer's box
-        pts = ends.reshape(-1, 2)
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        scale = 0.5
-        bx, by = fr.field[:, 0] * scale, fr.field[:, 1] * scale
-        x0, y0 = float(lo[0]), float(hi[1] + 0.3)
-        # one fixed view for the whole period (the box of every frame, the arrow and a margin),
-        # with equal scales on both axes (the figure is 460 x 320 pixels)
-        cx, cy = (lo + hi) / 2
-        half = max(float(hi[0] - lo[0]) / 2 + 0.4, (float(hi[1] - lo[1]) / 2 + 0.7) * 460 / 320)
-        self.swimmer_fig.x_range.update(start=cx - half, end=cx + half)
-        self.swimmer_fig.y_range.update(
-            start=cy + 0.2 - half * 320 / 460, end=cy + 0.2 + half * 320 / 460
-        )
-        data = dict(t=fr.t, cx=fr.trail[:, 0], cy=fr.trail[:, 1], bx=bx, by=by)
-        for j in range(nl):
-            data.update({f"xa{j}": ends[:, j, 0, 0], f"ya{j}": ends[:, j, 0, 1],
-                         f"xb{j}": ends[:, j, 1, 0], f"yb{j}": ends[:, j, 1, 1]})  # fmt: skip
-        self.frames_src.data = {k: np.ascontiguousarray(v, dtype=float) for k, v in data.items()}
-        k = 0
-        self.links_src.data = dict(
-            xs=[ends[k, j, :, 0].tolist() for j in range(nl)],
-            ys=[ends[k, j, :, 1].tolist() for j in range(nl)],
-            color=[COLORS[j % 2] for j in range(nl)],
-        )
-        self.trail_src.data = dict(x=fr.trail[: k + 1, 0], y=fr.trail[: k + 1, 1])
-        self.field_src.data = dict(x0=[x0], y0=[y0], x1=[x0 + bx[k]], y1=[y0 + by[k]])
-
-
-def _numbers_html(snap: compute.Snapshot) -> str:
-    """The live numbers: status, X and V (and in physical units), the groups."""
-    i, p = snap.inputs, snap.point
-    color = {compute.STABLE: "#009E73", compute.UNSTABLE_ORBIT: "#D55E00"}.get(p.status, "#CC79A7")
-    rows = [
-        ("X / (eps^2 l)", "X_norm", _fmt(p.X_norm, 8)),
-        ("V / (eps^2 l/t_m)", "V_norm", _fmt(p.V_norm, 8)),
-        ("X [l per cycle]", "X", _fmt(p.X, 8)),
-        ("V [l/t_m]", "V", _fmt(p.V, 8)),
-        ("V leading order / (eps^2 l/t_m)", "V_lead", _fmt(p.leading_V_norm, 8)),
-    ]
-    if i.physical:
-        rows += [
-            ("X [um per cycle]", "X_um", _fmt((p.X_m or math.nan) * 1e6, 6)),
-            ("V [um/s]", "V_um_per_s", _fmt((p.V_m_per_s or math.nan) * 1e6, 6)),
-            ("V [body lengths/s]", "V_bl", _fmt(p.V_body_lengths_per_s or math.nan, 5)),
-            ("t_m [s]", "t_m", _fmt(i.t_m, 6)),
-            ("f [Hz]", "frequency", _fmt(i.frequency, 6)),
-        ]
-    rows += [
-        ("alpha", "alpha", repr(float(i.alpha))),
-        ("beta", "beta", repr(float(i.beta))),
-        ("eps", "eps", repr(float(i.eps))),
-        ("omega t_m", "omega", repr(float(i.omega))),
-    ]
-    body = "".join(
-        f'<tr><td>{label}</td><td class="magswim-{key}" data-key="{key}" '
-        f'style="text-align:right;font-family:monospace">{value}</td></tr>'
-        for label, key, value in rows
-    )
-    failed = snap.curve.failed
-    note = (
-        f"<div>exact curve: {failed} of {snap.curve.omega.size} points not computed</div>"
-        if failed and np.any(np.isfinite(snap.curve.exact))
-        else ""
-    )
-    return (
-        f'<div class="magswim-status" data-status="{p.status}" style="font-weight:bold;'
-        f'color:{color}">gait: {p.status}</div>'
-        f'<div style="font-size:85%;color:#555">{p.message}</div>'
-        f"<table>{body}</table>{note}"
-    )
+        frames, first, ((x0, x1), (y0, y1)) = figs.frames_data(fr, per_l)
+        self.swimmer_fig.x_range.update(start=x0, end=x1)
+        self.swimmer_fig.y_range.update(start=y0, end=y1)
+        self.frames_src.data = frames
+        self.links_src.data = first["links"]
+        self.trail_src.data = first["trail"]
+        self.field_src.data = first["field"]
 
 
 def app(

@@ -39,7 +39,15 @@ examples:
 
 def register(parser: argparse.ArgumentParser) -> None:
     add_device_argument(parser)
-    parser.add_argument("--vary", required=True, metavar="NAMES", help="parameters to optimise")
+    parser.add_argument(
+        "--vary",
+        required=True,
+        metavar="NAMES",
+        help="parameters to optimise, comma-separated: frequency and parameter paths "
+        "linkN.length|c_t|drag_ratio|magnetic_moment, links.length|c_t|drag_ratio (every link), "
+        "jointN.stiffness (k_tilde|l0|b of a spring joint), field.b_x|b_y, fluid.viscosity "
+        "(N from 1, link1 the rear link)",
+    )
     parser.add_argument("--bounds", nargs="+", metavar="NAME=LO:HI", help="search bounds")
     parser.add_argument("--max-frequency", metavar="F", help="highest field frequency [Hz]")
     parser.add_argument("--tolerance", nargs="+", metavar="NAME=PCT", help="tolerances [%%]")

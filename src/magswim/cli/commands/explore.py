@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import socket
 import sys
 
@@ -74,10 +73,9 @@ def run(args: argparse.Namespace) -> int:
         from magswim.cli.commands._device import frequency_value
 
         frequency = frequency_value(args.frequency)
-    if importlib.util.find_spec("panel") is None:
-        raise ParameterError(
-            "magswim explore", "without Panel", 'Panel installed (pip install "magswim[explore]")'
-        )
+    from magswim.explorer import require_panel
+
+    require_panel()
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         try:
             s.bind(("" if args.address == "0.0.0.0" else args.address, args.port))
