@@ -200,3 +200,27 @@ def test_a_device_in_um_is_animated_in_um_without_offset():
     width = np.diff(ax.get_xlim())[0]
     assert 20.0 <= width <= 60.0
     assert scene.clock.get_text().endswith(" s")
+
+
+@pytest.mark.parametrize(
+    "argv, units",
+    [
+        (["--device", "example"], ("um", "s")),  # the file's "10 um"
+        (["--length", "0.5 mm", "--frequency", "2 Hz"], ("um", "s")),  # 5e-4 m fits um
+        (["--alpha", "5"], ("l", "t_m")),
+    ],
+)
+def test_cli_animate_shows_the_swimmer_in_its_units(argv, units, tmp_path, capsys, monkeypatch):
+    seen = {}
+    real = anim.write_movie
+
+    def spy(model, out, **kw):
+        seen.update(kw)
+        return real(model, out, **kw)
+
+    monkeypatch.setattr(anim, "write_movie", spy)
+    out = tmp_path / "m.gif"
+    rc = main(["animate", *argv, "--out", str(out), "--periods", "0.5", "--frames-per-period",
+               "2", "--dpi", "20"])  # fmt: skip
+    capsys.readouterr()
+    assert rc == 0 and (seen["length_unit"], seen["time_unit"]) == units
