@@ -36,12 +36,12 @@ def run() -> tuple[float, object, int]:
 
 def main() -> None:
     t_adj, adj, n_adj = run()
-    original = wf._Problem.jac
-    wf._Problem.jac = fd_jac
+    original = wf.WaveformProblem.jac
+    wf.WaveformProblem.jac = fd_jac
     try:
         t_fd, fd, n_fd = run()
     finally:
-        wf._Problem.jac = original
+        wf.WaveformProblem.jac = original
     print("case I, eps_max = 0.4, peak limit, H = 5 (10 variables)")
     print(
         f"  adjoint gradients      {t_adj:7.2f} s  {n_adj:5d} periodic solves  gain {adj.gain:.6f}"

@@ -77,6 +77,13 @@ def test_device_with_physical_limits(capsys):
         (["--max-frequency", "fast"], "max-frequency"),
         (["--vary-bx", "--max-field", "0.9"], "max-field"),  # |B| <= 0.9 b_x: below the mean
         (["--out", "/proc/no/such/dir"], "No such file"),  # refused before the optimisation
+        # issue 21: one limit of harmonics with device files (was a hang), the computed range
+        (["--harmonics", "17"], "--harmonics=17: must be an integer in [1, 16]"),
+        (["--harmonics", "64"], "--harmonics"),
+        (["--harmonics", "1000"], "--harmonics"),
+        (["--eps-max", "1e-320"], "--eps-max=1e-320: must be in [0.001, 10]"),
+        (["--max-frequency=1e-20"], "--max-frequency"),
+        (["--max-frequency=1e400"], "--max-frequency"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, flag):

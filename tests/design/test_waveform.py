@@ -16,7 +16,9 @@ from magswim.design.waveform import (
     optimal_waveform,
     peak_values,
 )
+from magswim.design.waveform_problem import WaveformProblem, waveform_swimmer
 from magswim.errors import ParameterError
+from magswim.parameters.field import MAX_HARMONICS
 from magswim.theory import waveform as lo
 
 
@@ -147,6 +149,15 @@ def test_peak_values_against_a_dense_grid():
         (dict(max_field=1.2), "max_field"),  # only with vary_bx
         (dict(vary_bx=True, max_field=0.9), "max_field"),
         (dict(max_frequency=-1.0), "max_frequency"),
+        # issue 21: the limits of the work (harmonics) and of the computed range, not a hang or
+        # a ZeroDivisionError (eps_max**2 = 0) or NumPy's overflow
+        (dict(harmonics=MAX_HARMONICS + 1), r"harmonics=17: must be an integer in \[1, 16\]"),
+        (dict(harmonics=1000), "harmonics"),
+        (dict(eps_max=1e-320), r"eps_max=.*in \[0.001, 10\]"),
+        (dict(eps_max=1e300), "eps_max"),
+        (dict(max_frequency=1e-320), r"max_frequency=.*in \[1e-12, 1e\+12\]"),
+        (dict(vary_bx=True, max_field=1e300), "max_field"),
+        (dict(maxiter=0), "maxiter"),
     ],
 )
 def test_bad_input(kwargs, match):
@@ -189,3 +200,42 @@ def test_three_link_device_optimum_is_reproduced_by_marching():
     v_norm = gait.V * opt.t_m / (opt.eps_max**2 * opt.length)
     assert v_norm == pytest.approx(opt.V_norm, rel=1e-6)
     assert np.max(np.abs(_dense_by(opt))) <= 0.4 * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("constraint", ["rms", "peak"])
+def test_an_optimum_outside_the_limit_is_projected_onto_it(constraint):
+    # issue 21: SLSQP may end a little outside the limit ("Positive directional derivative for
+    # linesearch"); the returned optimum is scaled onto it, whatever the optimiser's last step
+    from magswim.design.waveform import _limit_excess, _project
+
+    sw = waveform_swimmer(5.0, 0.0, None)
+    prob = WaveformProblem(sw, 3, constraint, 0.05, None, False, (-1.0, 2.0))
+    fine = 16 * prob.s.size
+    for over in (1e-9, 1e-3, 0.5):
+        x = prob.pack(2.0, [0.0, 0.0, 0.004], [0.05 * (1 + over), 0.0, -0.01])
+        assert _limit_excess(prob, x, fine) > 0
+        y, factor = _project(prob, x, fine)
+        assert 0 < factor < 1
+        _, c, s, _, _ = prob.unpack(y)
+        if constraint == "rms":  # exactly within the limit, and on it to rounding
+            rms = math.sqrt(0.5 * float(np.sum(c**2 + s**2)))
+            assert rms <= 0.05 / math.sqrt(2)
+            assert rms == pytest.approx(0.05 / math.sqrt(2), rel=1e-14)
+        else:  # the peak on the verification grid (refined by Newton) and on a dense one
+            assert peak_values(c, s, n=fine)[0] <= 0.05
+            t = np.linspace(0, 2 * np.pi, 200_001)
+            by = np.sin(np.outer(t, [1, 2, 3])) @ s + np.cos(np.outer(t, [1, 2, 3])) @ c
+            assert np.max(np.abs(by)) <= 0.05 * (1 + 1e-14)
+        # the shape is kept: only the oscillation is scaled
+        assert np.allclose(y[1:], x[1:] * factor, rtol=0, atol=1e-18) and y[0] == x[0]
+    inside = prob.pack(2.0, [0.0], [0.04])
+    assert _project(prob, inside, fine)[1] == 1.0
+
+
+def test_a_low_frequency_bound_is_honoured_by_the_leading_order():
+    # issue 21: --max-frequency=1e-9 gave SciPy's "An upper bound is less than the
+    # corresponding lower bound" (the leading order's own bounds); now the search is the two
+    # decades below the bound
+    w, c, s, v = leading_order_waveform(alpha=5.0, beta=0.0, harmonics=2, max_frequency=1e-3)
+    assert 1e-5 * (1 - 1e-12) <= w <= 1e-3 * (1 + 1e-12)
+    assert v > 0 and peak_values(c, s)[0] <= 1 + 1e-12

@@ -56,7 +56,7 @@ from pathlib import Path
 
 from magswim.errors import ParameterError
 from magswim.parameters import units
-from magswim.parameters.field import FourierField, OscillatingField
+from magswim.parameters.field import MAX_HARMONICS, FourierField, OscillatingField
 from magswim.parameters.quantities import SI_UNITS, to_si
 from magswim.parameters.swimmer import Swimmer
 
@@ -81,8 +81,9 @@ _FIELD_KINDS = {"b_x": "magnetic_field", "b_y": "magnetic_field", "frequency": "
 _FLUID_KINDS = {"viscosity": "viscosity"}
 #: Waveform keys of ``[field]``: coefficients (units of ``b_x``, or fields with units).
 _WAVE_KEYS = ("b_x_cos", "b_x_sin", "b_y_cos", "b_y_sin")
-#: Most harmonics a waveform may give.
-MAX_WAVE_HARMONICS = 64
+#: Most harmonics a waveform may give: the one limit of magswim's waveforms
+#: (:data:`~magswim.parameters.field.MAX_HARMONICS`, also that of ``magswim waveform``).
+MAX_WAVE_HARMONICS = MAX_HARMONICS
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,13 @@ from magswim import _validation as check
 from magswim.errors import ParameterError
 from magswim.parameters.quantities import si
 
+#: Most harmonics of a field waveform, one limit for every place that takes a number of
+#: harmonics or a list of coefficients: the ``[field]`` waveform of a device file and the
+#: waveform optimisation (:func:`magswim.optimal_waveform`, ``magswim waveform --harmonics``),
+#: whose work grows with the cube of the number of harmonics (``H = 16``: about a minute on one
+#: core). A :class:`FourierField` built in Python may have more.
+MAX_HARMONICS = 16
+
 
 @runtime_checkable
 class Field(Protocol):

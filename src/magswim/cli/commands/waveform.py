@@ -117,8 +117,14 @@ def run(args: argparse.Namespace) -> int:
         device = load_device(args.device)
     elif args.alpha is None or args.beta is None:
         raise ParameterError("--alpha, --beta", (args.alpha, args.beta), "both given, or --device")
-    if args.harmonics < 1:
-        raise ParameterError("--harmonics", args.harmonics, "an integer >= 1")
+    from magswim.parameters.field import MAX_HARMONICS
+
+    if not 1 <= args.harmonics <= MAX_HARMONICS:
+        raise ParameterError(
+            "--harmonics", args.harmonics,
+            f"an integer in [1, {MAX_HARMONICS}] (the limit of magswim waveforms: the work grows "
+            "with the cube of H)",
+        )  # fmt: skip
     constraint = str(args.constraint).lower()
     if constraint not in ("peak", "rms"):
         raise ParameterError("--constraint", args.constraint, "peak or rms")
@@ -136,11 +142,23 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--max-field", args.max_field, "not with --eps-max (one limit)")
         else:
             eps_max = b
+    from magswim.design.waveform import (
+        EPS_MAX_RANGE,
+        FREQUENCY_RANGE,
+        optimal_waveform,
+        waveform_swimmer,
+    )
+
     if eps_max is None:
         eps_max = device.field.eps if device is not None else 0.4
         if not eps_max > 0:
             raise ParameterError("--eps-max", eps_max, "> 0 (the device's b_y is 0: give one)")
-    from magswim.design.waveform import optimal_waveform, waveform_swimmer
+    lo_e, hi_e = EPS_MAX_RANGE
+    if not lo_e <= eps_max <= hi_e:
+        flag = "--max-field" if args.max_field is not None and not args.vary_bx else "--eps-max"
+        if args.eps_max is None and args.max_field is None:
+            flag = f"--eps-max (the device's b_y/b_x = {eps_max:.6g})"
+        raise ParameterError(flag, eps_max, f"in [{lo_e:g}, {hi_e:g}] (units of b_x)")
 
     t_m = 1.0
     if device is not None:
@@ -148,6 +166,14 @@ def run(args: argparse.Namespace) -> int:
     wmax = None
     if args.max_frequency is not None:
         wmax = _frequency_value(args.max_frequency, "--max-frequency", device, t_m)
+        lo_w, hi_w = FREQUENCY_RANGE
+        if not lo_w <= wmax <= hi_w:
+            unit = "1/t_m" if device is None else "Hz"
+            to = 1.0 if device is None else 1.0 / (2 * math.pi * t_m)
+            raise ParameterError(
+                "--max-frequency", args.max_frequency,
+                f"in [{lo_w * to:.3g}, {hi_w * to:.3g}] {unit} (omega t_m in [{lo_w:g}, {hi_w:g}])",
+            )  # fmt: skip
     out_dir = None
     if args.out is not None:
         from magswim import _validation as check
