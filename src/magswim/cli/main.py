@@ -1,30 +1,88 @@
 """The ``magswim`` command line.
 
 Sub-commands live in :mod:`magswim.cli.commands`, one module each, and are discovered
-automatically: a module defines ``NAME``, ``HELP`` and ``register(parser)``, which adds the
-command's flags and sets ``parser.set_defaults(func=run)`` with ``run(args) -> int``.
+automatically: a module defines ``NAME`` (its module name), ``HELP`` and ``register(parser)``,
+which adds the command's flags and sets ``parser.set_defaults(func=run)`` with
+``run(args) -> int``. A run of one command imports that command's module only (the start-up of a
+one-point command stays within 1.5x ``python -c "import numpy, scipy"``); ``--help``, an unknown
+command and :func:`build_parser` import them all.
 
 Errors: invalid input (:class:`ValueError`, including :class:`~magswim.errors.ParameterError`) and
 numerical failures (:class:`~magswim.errors.MagswimError`) print one line to stderr and exit with
-status 2; argparse's own usage errors exit 2 as well. No traceback reaches the user.
+status 2; argparse's own usage errors exit 2 as well, with "did you mean ...?" for a misspelt
+flag, command or choice. No traceback reaches the user.
+
+Signals: SIGINT and SIGTERM are handled from the first line of :func:`main`, before NumPy or any
+command module is imported: one ``magswim: interrupted (SIGNAME)`` line on stderr and exit status
+``128 + signum`` (130, 143). A command that installs its own handlers (``sweep``) replaces these
+for its duration. A closed standard output (``magswim devices | head``) ends the command quietly
+with status 141 (128 + SIGPIPE, what a shell reports for ``cat`` in the same place).
+
+This module imports only the standard library at import time (``tests/cli/test_main.py`` checks
+it), so that the handlers come before every heavy import.
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import os
-import pkgutil
+import signal
 import sys
-import warnings
 from collections.abc import Sequence
 
-import numpy as np
+#: Exit status of a command whose standard output was closed by the reader (128 + SIGPIPE).
+EXIT_BROKEN_PIPE = 128 + 13
+#: The signals :func:`main` handles.
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
-from magswim.errors import MagswimError
+
+class Terminated(KeyboardInterrupt):  # noqa: N818 - a KeyboardInterrupt, named as one
+    """SIGTERM (or SIGINT) while a command runs; ``exit_code`` is ``128 + signum``."""
+
+    def __init__(self, signum: int) -> None:
+        self.signum = int(signum)
+        self.exit_code = 128 + self.signum
+        super().__init__(f"interrupted ({signal.Signals(signum).name})")
 
 
-class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
+def _interrupted_line(signum: int) -> bytes:
+    return f"magswim: interrupted ({signal.Signals(signum).name})\n".encode()
+
+
+def _exit_at_once(signum: int, _frame: object) -> None:
+    """Handler while modules are imported and the arguments parsed (and after a first signal):
+    nothing is written yet, so one line and ``os._exit`` (no half-imported module can print a
+    traceback, no clean-up can hang)."""
+    try:
+        os.write(2, _interrupted_line(signum))
+    finally:
+        os._exit(128 + signum)
+
+
+def _raise(signum: int, _frame: object) -> None:
+    """Handler while a command runs: an exception that :func:`main` turns into the exit line,
+    after the command's own ``finally`` blocks (files closed, temporary files removed)."""
+    raise Terminated(signum)
+
+
+def _set_handlers(handler: object) -> dict[int, object]:
+    """Install ``handler`` for :data:`SIGNALS`; returns the previous ones (nothing outside the
+    main thread, where Python allows no handler)."""
+    old: dict[int, object] = {}
+    try:
+        for s in SIGNALS:
+            old[s] = signal.signal(s, handler)  # type: ignore[arg-type]
+    except ValueError:  # not the main thread (an embedding application): leave its handlers
+        pass
+    return old
+
+
+def _restore(old: dict[int, object]) -> None:
+    for s, h in old.items():
+        signal.signal(s, h)  # type: ignore[arg-type]
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
     """Keeps the descriptions' layout and appends ``(default: X)`` to every flag's help that
     has a default and does not state it already."""
 
@@ -42,60 +100,193 @@ class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return text
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one line on stderr and exit status 2."""
+class Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line on stderr and exit status 2, with "did you
+    mean ...?" for a misspelt flag (among the flags of the command given), command or choice."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"magswim: error: {message}\n")
+        self.exit(2, f"magswim: error: {_with_suggestion(message)}\n")
+
+    def parse_args(self, args=None, namespace=None):  # noqa: ANN001, ANN201 - as argparse
+        ns, extras = self.parse_known_args(args, namespace)
+        if extras:
+            # the flags of the sub-command given (an unknown flag after it is one of its own)
+            where = self
+            for action in self._actions:
+                if isinstance(action, argparse._SubParsersAction):
+                    where = action.choices.get(getattr(ns, action.dest, None), self)
+            self.exit(2, f"magswim: error: {_unrecognized(extras, where)}\n")
+        return ns
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The top-level parser with every discovered sub-command."""
+def _close_match(word: str, candidates: Sequence[str]) -> str | None:
+    """The candidate nearest to ``word`` (difflib's ratio at least 0.6), or None."""
+    import difflib
+
+    found = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
+    return found[0] if found else None
+
+
+def _unrecognized(extras: Sequence[str], parser: argparse.ArgumentParser) -> str:
+    """argparse's "unrecognized arguments" message with the nearest flag of ``parser`` for each
+    unknown flag that has one."""
+    flags = [o for a in parser._actions for o in a.option_strings if o.startswith("--")]
+    hints = []
+    for word in extras:
+        if word.startswith("-") and len(word) > 2:
+            near = _close_match(word.split("=", 1)[0], flags)
+            if near is not None:
+                hints.append(f"{word.split('=', 1)[0]}: did you mean {near}?")
+    msg = f"unrecognized arguments: {' '.join(extras)}"
+    return msg + (f" ({'; '.join(hints)})" if hints else "")
+
+
+def _with_suggestion(message: str) -> str:
+    """argparse's "invalid choice: 'X' (choose from 'A', 'B')" with "did you mean 'A'?"."""
+    import re
+
+    m = re.search(r"invalid choice: '(.*?)' \(choose from (.*)\)$", message)
+    if m is None:
+        return message
+    choices = [c.strip().strip("'") for c in m.group(2).split(",")]
+    near = _close_match(m.group(1), choices)
+    return message if near is None else f"{message}; did you mean '{near}'?"
+
+
+def _command_names() -> list[str]:
+    """The sub-command module names, found without importing them."""
+    import pkgutil
+
+    from magswim.cli import commands
+
+    return sorted(
+        info.name
+        for info in pkgutil.iter_modules(commands.__path__)
+        if not info.name.startswith("_")
+    )
+
+
+def _chosen_command(argv: Sequence[str]) -> str | None:
+    """The sub-command named by ``argv`` when it is one (the first word that is no flag: the
+    top-level parser has no flag taking a value), else None."""
+    for word in argv:
+        if word == "--":
+            return None
+        if not word.startswith("-"):
+            return word if word in _command_names() else None
+    return None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The top-level parser with every discovered sub-command, or with the sub-command ``only``
+    alone (what a run of that command needs; the other modules are not imported)."""
+    import importlib
+
     from magswim import __version__
     from magswim.cli import commands
 
-    parser = _Parser(
+    parser = Parser(
         prog="magswim",
         description="Dynamics, analysis and design of magnetically actuated planar microswimmers.",
     )
     parser.add_argument("--version", action="version", version=f"magswim {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
-    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
-            continue
-        mod = importlib.import_module(f"{commands.__name__}.{info.name}")
+    for name in [only] if only is not None else _command_names():
+        mod = importlib.import_module(f"{commands.__name__}.{name}")
         p = sub.add_parser(
             mod.NAME,
             help=mod.HELP,
             description=getattr(mod, "DESCRIPTION", mod.HELP),
-            formatter_class=_HelpFormatter,
+            formatter_class=HelpFormatter,
         )
         mod.register(p)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``magswim`` console script; returns the exit status."""
-    parser = build_parser()
+    """Entry point of the ``magswim`` console script; returns the exit status.
+
+    Called with ``argv`` (in-process, as the tests do) the signal handlers found are restored on
+    return; as the console script (``argv`` None) they stay until the process exits, so a
+    signal during the interpreter's shutdown still gives one line.
+    """
+    old = _set_handlers(_exit_at_once)
+    try:
+        return _main(sys.argv[1:] if argv is None else list(argv))
+    finally:
+        if argv is not None:
+            _restore(old)
+        else:
+            _set_handlers(_exit_at_once)
+
+
+def _main(argv: list[str]) -> int:
+    import warnings
+
+    import numpy as np
+
+    from magswim.errors import MagswimError
+
+    parser = build_parser(_chosen_command(argv))
     args = parser.parse_args(argv)
     # Warnings (RuntimeWarning from NumPy at extreme inputs, library deprecations) never reach
     # the user: a failure is reported by a status or one error line, not by warnings.
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
+        _set_handlers(_raise)
         try:
             code = int(args.func(args) or 0)
             sys.stdout.flush()  # a full disk or closed pipe fails here, inside the handler
             return code
-        except KeyboardInterrupt:
-            print("magswim: interrupted", file=sys.stderr)
-            return 130
+        except KeyboardInterrupt as exc:
+            _set_handlers(_exit_at_once)  # a second signal while this is printed: at once
+            code = int(getattr(exc, "exit_code", 128 + signal.SIGINT))
+            _quiet_stdout()
+            os.write(2, _interrupted_line(code - 128))
+            return code
+        except BrokenPipeError as exc:
+            if _stdout_closed():
+                _quiet_stdout()
+                return EXIT_BROKEN_PIPE
+            _error(exc)
+            return 2
         except (ValueError, MagswimError, OSError, OverflowError, MemoryError) as exc:
             _error(exc)
             return 2
         except Exception as exc:  # noqa: BLE001  # last resort: never a traceback
             _error(exc, internal=True)
             return 2
+        finally:
+            _set_handlers(_exit_at_once)
+
+
+def _stdout_closed() -> bool:
+    """Whether standard output is a pipe whose reader has gone (``poll`` reports ``POLLERR`` on
+    such a pipe's write end), as opposed to a broken pipe or socket of the command's own."""
+    import select
+
+    try:
+        fd = sys.stdout.fileno()
+        p = select.poll()
+        p.register(fd, select.POLLOUT)
+        return any(ev & (select.POLLERR | select.POLLHUP) for _, ev in p.poll(0))
+    except (OSError, ValueError, AttributeError):  # no file descriptor (captured in a test)
+        return False
+
+
+def _quiet_stdout() -> None:
+    """Point standard output at the null device when it cannot take the output (full disk,
+    closed pipe), so that the buffered rest is not retried with a second error at exit."""
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        try:
+            fd = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(fd, sys.stdout.fileno())
+            sys.stdout.flush()
+        except (OSError, ValueError, AttributeError):
+            pass
 
 
 def _error(exc: BaseException, *, internal: bool = False) -> None:
@@ -103,17 +294,7 @@ def _error(exc: BaseException, *, internal: bool = False) -> None:
     msg = " ".join(str(exc).split()) or type(exc).__name__
     if internal:
         msg = f"internal error ({type(exc).__name__}: {msg}); please report it"
-    try:
-        sys.stdout.flush()
-    except (OSError, ValueError):
-        # stdout cannot take the output (full disk, closed pipe): point it at the null device
-        # so that the buffered rest is not retried with a second error at exit
-        try:
-            fd = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(fd, sys.stdout.fileno())
-            sys.stdout.flush()
-        except (OSError, ValueError):
-            pass
+    _quiet_stdout()
     print(f"magswim: error: {msg}", file=sys.stderr)
 
 
