@@ -128,6 +128,8 @@ def test_fit_plot_residuals_in_um_per_s_without_offset():
     lo, hi = axr.get_ylim()
     assert hi - lo <= 1.2 * (max(resid.max(), 0) - min(resid.min(), 0)) * 1e6
     check_legend_off_the_data(fig)
+    rms = np.sqrt(np.mean(resid**2)) * 1e6
+    assert ax.get_title().endswith(f"(rms residual {rms:.3g} µm/s)")
 
 
 def test_fit_plot_with_errors_shows_normalised_residuals():
@@ -135,5 +137,6 @@ def test_fit_plot_with_errors_shows_normalised_residuals():
     fig = fit_figure(res, fine, vf, band)
     axr = fig.axes[1]
     assert axr.get_ylabel() == "(data - fit)/error"
+    assert "chi2/dof = 1/5" in fig.axes[0].get_title()
     pts = [ln for ln in axr.get_lines() if ln.get_marker() == "o"][0]
     np.testing.assert_allclose(pts.get_ydata(), resid / res.data.error, rtol=1e-12)

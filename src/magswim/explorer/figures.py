@@ -18,6 +18,8 @@ from bokeh.models import (
     ColumnDataSource,
     CustomJS,
     LinearColorMapper,
+    LogTicker,
+    PrintfTickFormatter,
     Range1d,
     Span,
     VeeHead,
@@ -117,6 +119,8 @@ def curve_figure(curve_src: ColumnDataSource, point_src: ColumnDataSource):  # n
     p.line("x", "leading", source=curve_src, color=COLORS[1], line_width=2,
            line_dash="dashed", legend_label="leading order")  # fmt: skip
     p.scatter("x", "y", source=point_src, size=10, color=COLORS[6], legend_label="current point")
+    p.xaxis.ticker = LogTicker(mantissas=[1, 2, 5])  # 1-2-5 ticks, plain numbers
+    p.xaxis.formatter = PrintfTickFormatter(format="%g")
     span = Span(dimension="height", line_color="grey", line_dash="dotted")
     p.add_layout(span)
     _legend_below(p)

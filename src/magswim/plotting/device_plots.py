@@ -161,7 +161,11 @@ def fit_figure(
     lo, hi = float(f_fine.min()), float(f_fine.max())
     log_axis(ax, lo, hi)
     ax.set_ylabel(f"mean speed V [{vu}]")
-    chi = f"chi2/dof = {result.chi2:.3g}/{result.dof}"
+    if data.error is None:  # chi2 would be a sum of squares in (m/s)^2: give the rms residual
+        rms = float(np.sqrt(np.mean((data.speed - result.fitted_speed) ** 2))) * sv
+        chi = f"rms residual {rms:.3g} {vu}"
+    else:
+        chi = f"chi2/dof = {result.chi2:.3g}/{result.dof}"
     ax.set_title(f"fit of {', '.join(result.parameters)} ({chi})", fontsize=8)
     top = data.speed + (0 if data.error is None else data.error)
     hug_y(ax, np.concatenate([data.speed, top, v_fine + band, v_fine - band]) * sv)
