@@ -95,3 +95,33 @@ def markers_at(ax: Axes, x: float, y: float, rtol: float = 1e-9) -> list[Line2D]
             ):
                 out.append(ln)
     return out
+
+
+def drawn_extent(text: Text) -> Bbox:
+    """The window extent of ``text`` including its background box (``bbox=...``), if any."""
+    r = drawn(text.figure).canvas.get_renderer()
+    box = text.get_window_extent(r)
+    patch = text.get_bbox_patch()
+    return Bbox.union([box, patch.get_window_extent(r)]) if patch is not None else box
+
+
+def boxes_overlap(a: Bbox, b: Bbox, pad: float = 0.5) -> bool:
+    """Whether two window extents overlap by more than ``pad`` px in both directions."""
+    return min(a.x1, b.x1) - max(a.x0, b.x0) > pad and min(a.y1, b.y1) - max(a.y0, b.y0) > pad
+
+
+def inside(inner: Bbox, outer: Bbox, tol: float = 1.0) -> bool:
+    """Whether ``inner`` lies within ``outer`` (``tol`` px)."""
+    return (
+        inner.x0 >= outer.x0 - tol and inner.x1 <= outer.x1 + tol
+        and inner.y0 >= outer.y0 - tol and inner.y1 <= outer.y1 + tol
+    )  # fmt: skip
+
+
+def limits_hug(lo_hi: tuple[float, float], data: np.ndarray, frac: float = 0.1) -> bool:
+    """Whether the axis limits ``lo_hi`` contain ``data`` and exceed its range by at most
+    ``frac`` of that range on each side."""
+    lo, hi = sorted(lo_hi)
+    dmin, dmax = float(np.nanmin(data)), float(np.nanmax(data))
+    span = dmax - dmin
+    return lo <= dmin and hi >= dmax and dmin - lo <= frac * span and hi - dmax <= frac * span

@@ -83,52 +83,108 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.set_defaults(func=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    prob = problem_from_args(args)
+#: Length units of the PNG of a physical run: the largest whose value of the body length is >= 1.
+DISPLAY_LENGTHS = (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9))
+
+
+def display_length(body_length_m: float) -> tuple[str, float]:
+    """``(unit, metres per unit)`` in which a body of ``body_length_m`` [m] reads between 1 and
+    1000 (``"µm", 1e-6`` for a 20 um device); metres beyond the table's range."""
+    for unit, size in DISPLAY_LENGTHS:
+        if body_length_m >= size:
+            return unit, size
+    return DISPLAY_LENGTHS[-1]
+
+
+def _t_end(args: argparse.Namespace, prob) -> float:  # noqa: ANN001 - a _common.Problem
     if args.t_end is not None and args.periods is not None:
         raise ParameterError("--t-end/--periods", (args.t_end, args.periods), "one of the two")
-    t_end = (
-        args.periods * prob.field.period
-        if args.periods is not None
-        else (40.0 * prob.t_m if args.t_end is None else args.t_end)
-    )
-    n_q = prob.model.n_coords
-    names = "x,y,theta," + ",".join(f"phi{j}" for j in range(1, n_q - 2)) if n_q > 4 else None
-    names = names or "x,y,theta,phi"
-    if args.q0 is None:
-        q0 = np.zeros(n_q)
-    else:
-        try:
-            q0 = np.array([float(v) for v in args.q0.split(",")])
-        except ValueError:
-            raise ParameterError(
-                "--q0", args.q0, f"{n_q} comma-separated numbers {names}"
-            ) from None
-        if q0.shape != (n_q,) or not np.all(np.isfinite(q0)):
-            raise ParameterError("--q0", args.q0, f"{n_q} comma-separated finite numbers {names}")
-    stem = Path(args.out)
+    if args.periods is not None:
+        return args.periods * prob.field.period
+    return 40.0 * prob.t_m if args.t_end is None else args.t_end
+
+
+def _q0(text: str | None, n_q: int, names: str) -> np.ndarray:
+    if text is None:
+        return np.zeros(n_q)
+    try:
+        q0 = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        raise ParameterError("--q0", text, f"{n_q} comma-separated numbers {names}") from None
+    if q0.shape != (n_q,) or not np.all(np.isfinite(q0)):
+        raise ParameterError("--q0", text, f"{n_q} comma-separated finite numbers {names}")
+    return q0
+
+
+def _stem(out: str) -> Path:
+    stem = Path(out)
     if stem.suffix in (".csv", ".png", ".pdf"):
         stem = stem.with_suffix("")
     check.output_path("--out", stem.with_suffix(".csv"))
     if not stem.parent.exists() and not stem.parent.parent.exists():
         raise ParameterError(
-            "--out", args.out, "a path whose directory exists or whose parent directory exists"
+            "--out", out, "a path whose directory exists or whose parent directory exists"
         )
+    return stem
+
+
+def _check_work(args: argparse.Namespace, prob, t_end: float) -> float:  # noqa: ANN001
+    """The number of field periods of the run, within :data:`MAX_PERIODS` and above
+    :data:`MIN_T_END`."""
     if args.atol < MIN_ATOL:
         raise ParameterError("--atol", args.atol, f">= {MIN_ATOL:g}")
     n_periods = t_end / prob.field.period
     t_m_units = t_end / prob.t_m if prob.mode == "physical" else t_end
     flag = "--periods" if args.periods is not None else "--t-end"
+    given = args.periods if args.periods is not None else t_end
     if not n_periods <= MAX_PERIODS:
         raise ParameterError(
-            flag, args.periods if args.periods is not None else t_end,
+            flag, given,
             f"at most {MAX_PERIODS:g} field periods (the work bound; here {n_periods:.3g})",
         )  # fmt: skip
     if not t_m_units >= MIN_T_END:
         raise ParameterError(
-            flag, args.periods if args.periods is not None else t_end,
-            f"an end time >= {MIN_T_END:g} t_m (here {t_m_units:.3g} t_m)",
-        )  # fmt: skip
+            flag, given, f"an end time >= {MIN_T_END:g} t_m (here {t_m_units:.3g} t_m)"
+        )
+    return n_periods
+
+
+def _write(traj, stem: Path, names: str, prob, plot: bool) -> list[str]:  # noqa: ANN001
+    """Write ``STEM.csv`` and (unless ``plot`` is false) ``STEM.png``/``.pdf``. The CSV is in
+    SI (``s``, ``m``) for a physical run and in ``t_m``, ``l`` for a dimensionless one; the
+    figure uses the same time unit and, for a physical run, the length unit of
+    :func:`display_length`."""
+    stem.parent.mkdir(exist_ok=True)
+    csv = stem.with_suffix(".csv")
+    data = np.column_stack([traj.t, traj.q])
+    tu, lu = ("s", "m") if prob.mode == "physical" else ("t_m", "l")
+    angles = ",".join(f"{a} [rad]" for a in names.split(",")[2:])
+    header = f"t [{tu}],x [{lu}],y [{lu}],{angles}"
+    np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.12g")
+    files = [str(csv)]
+    if plot:
+        from magswim.paper.figures.fig1 import plot_trajectory
+        from magswim.plotting.style import save
+
+        unit, size = (
+            display_length(float(sum(prob.swimmer.lengths)))
+            if prob.mode == "physical"
+            else ("l", 1.0)
+        )
+        fig = plot_trajectory(traj, time_unit=tu, length_unit=unit, length_scale=size)
+        files += [str(p) for p in save(fig, stem.with_suffix(".png"))]
+    return files
+
+
+def run(args: argparse.Namespace) -> int:
+    prob = problem_from_args(args)
+    t_end = _t_end(args, prob)
+    n_q = prob.model.n_coords
+    names = "x,y,theta," + ",".join(f"phi{j}" for j in range(1, n_q - 2)) if n_q > 4 else None
+    names = names or "x,y,theta,phi"
+    q0 = _q0(args.q0, n_q, names)
+    stem = _stem(args.out)
+    n_periods = _check_work(args, prob, t_end)
     traj = simulate(
         prob.model,
         (0.0, t_end),
@@ -140,19 +196,7 @@ def run(args: argparse.Namespace) -> int:
         max_nfev=int(5e4 + 2e3 * max(n_periods, 1.0)),
         progress=sys.stderr.isatty() and n_periods > PROGRESS_PERIODS,
     )
-    stem.parent.mkdir(exist_ok=True)
-    csv = stem.with_suffix(".csv")
-    data = np.column_stack([traj.t, traj.q])
-    tu, lu = ("s", "m") if prob.mode == "physical" else ("t_m", "l")
-    angles = ",".join(f"{a} [rad]" for a in names.split(",")[2:])
-    header = f"t [{tu}],x [{lu}],y [{lu}],{angles}"
-    np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.12g")
-    files = [str(csv)]
-    if not args.no_plot:
-        from magswim.paper.figures.fig1 import plot_trajectory
-        from magswim.plotting.style import save
-
-        files += [str(p) for p in save(plot_trajectory(traj), stem.with_suffix(".png"))]
+    files = _write(traj, stem, names, prob, not args.no_plot)
     summary = {
         "files": files,
         "t_end": t_end,

@@ -40,15 +40,29 @@ def curves(*, n: int = 200, eps: float = EPS, alphas=ALPHAS) -> dict[str, np.nda
     )
 
 
+def _frequency_line(ax, w: float, text: str, side: str) -> None:  # noqa: ANN001
+    """A dash-dotted line at ``omega = w`` and its label at the top of the axes, on the
+    ``side`` ("left" or "right") of the line, on a white box."""
+    ax.axvline(w, ls="-.", color="0.3", lw=0.9)
+    gap = 1.12  # the label starts 12 % of a unit in log omega off the line
+    ax.text(
+        w * gap if side == "right" else w / gap, 0.97, text, fontsize=7,
+        transform=ax.get_xaxis_transform(), ha="left" if side == "right" else "right", va="top",
+        bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
+    )  # fmt: skip
+
+
 def plot(*, n: int = 200) -> Figure:
     """Two panels (a) ``X/(eps^2 l)`` and (b) ``V/(eps^2 l/t_m)`` against ``omega``."""
     c = curves(n=n)
     fig, axes = new_figure(2, 1, width=7.0, height=2.8)
     wx, wv = float(theory.omega_x(alpha=5.0, beta=0.0)), float(theory.omega_v(alpha=5.0, beta=0.0))
     with style():
-        for ax, key, label, w_opt, name in (
-            (axes[0, 0], "X", r"$X/(\varepsilon^2 l)$", wx, r"$\omega_x$"),
-            (axes[0, 1], "V", r"$V/(\varepsilon^2 l/t_m)$", wv, r"$\omega_v$"),
+        # The legend of (a) sits top right, that of (b) top left: each frequency label goes on
+        # the other side of its line ("left"/"right"), in the headroom above every curve.
+        for ax, key, label, w_opt, name, side in (
+            (axes[0, 0], "X", r"$X/(\varepsilon^2 l)$", wx, r"$\omega_x$", "left"),
+            (axes[0, 1], "V", r"$V/(\varepsilon^2 l/t_m)$", wv, r"$\omega_v$", "right"),
         ):
             for i, a in enumerate(c["alpha"]):
                 col = f"C{i}"
@@ -56,14 +70,7 @@ def plot(*, n: int = 200) -> Figure:
                     c["omega"], c[f"{key}_norm"][i], "-", color=col, label=rf"$\alpha$={a:g}"
                 )
                 ax.semilogx(c["omega"], c[f"{key}_lead"][i], "--", color=col, lw=1.0)
-            ax.axvline(w_opt, ls="-.", color="0.3", lw=0.9)
-            # The label sits at the top of its line, in the headroom above every curve (the
-            # alpha = 5 curves peak at this line, so a label at the curves' height collides).
-            ax.text(
-                w_opt * 1.12, 0.97, rf"{name}($\alpha$=5) = {w_opt:.3g}", fontsize=7,
-                transform=ax.get_xaxis_transform(), ha="left", va="top",
-                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
-            )  # fmt: skip
+            _frequency_line(ax, w_opt, rf"{name}($\alpha$=5) = {w_opt:.3g}", side)
             ax.set_xlabel(r"$\omega\,t_m$ [-]")
             ax.set_ylabel(label + " [-]")
             top = max(np.nanmax(c[f"{key}_norm"]), np.nanmax(c[f"{key}_lead"]))
