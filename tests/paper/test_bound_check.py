@@ -59,3 +59,11 @@ def test_exact_model_exceeds_the_printed_bound_near_the_supremum():
     assert near.X_exact / 2 > bc.PRINTED_X_STAR_PER_L + 0.02
     # and the finite-eps value is below its leading order here (O(eps^2) correction)
     assert near.X_exact < near.X_leading
+
+
+def test_body_length_in_links():
+    # the paper's swimmer: two links of equal length l, so L = 2 l
+    assert bc.body_length_in_links() == 2
+    assert bc.leading_order_supremum(n=51).per_L == pytest.approx(
+        bc.leading_order_supremum(n=51).value / 2, rel=1e-15
+    )

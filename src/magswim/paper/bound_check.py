@@ -27,9 +27,21 @@ import numpy as np
 from scipy import optimize
 
 from magswim import theory
+from magswim.parameters.swimmer import Swimmer
 
 #: The paper's printed bound ``X*/(eps^2 L)`` (Table I); the text before Fig. 3 prints 0.63 per l.
 PRINTED_X_STAR_PER_L = 0.31
+
+
+def body_length_in_links() -> int:
+    """``L/l``: the paper's body length ``L`` (the sum of the link lengths) in units of the link
+    length ``l``, from :meth:`magswim.Swimmer.two_link` (2: two equal links).
+
+    The per-``L`` values of Table I are the per-``l`` values divided by this number.
+    """
+    s = Swimmer.two_link(l=1.0)
+    ratio = sum(s.lengths) / s.lengths[0]
+    return round(ratio)
 
 
 def boundary_bound(beta: float | np.ndarray) -> float | np.ndarray:
@@ -76,8 +88,8 @@ class Supremum:
 
     @property
     def per_L(self) -> float:
-        """``X*/(eps^2 L)`` with ``L = 2 l``."""
-        return self.value / 2
+        """``X*/(eps^2 L)`` with ``L = 2 l`` (:func:`body_length_in_links`)."""
+        return self.value / body_length_in_links()
 
 
 def leading_order_supremum(beta_max: float = 1.0, *, n: int = 801) -> Supremum:
@@ -225,6 +237,7 @@ __all__ = [
     "PRINTED_X_STAR_PER_L",
     "ExactPoint",
     "Supremum",
+    "body_length_in_links",
     "boundary_bound",
     "exact_check",
     "exact_max_over_omega",

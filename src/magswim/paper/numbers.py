@@ -265,6 +265,13 @@ def _x_sup_per_L() -> float:  # noqa: N802
     return leading_order_supremum().per_L
 
 
+def _links_per_body() -> int:
+    """``L/l`` (:func:`magswim.paper.bound_check.body_length_in_links`)."""
+    from magswim.paper.bound_check import body_length_in_links
+
+    return body_length_in_links()
+
+
 @cache
 def _table_i():
     from magswim.paper.table_one import model_bounds
@@ -326,7 +333,7 @@ COMPUTATIONS: Mapping[str, Callable[[], float]] = {
     "case_III_vs_II": lambda: 100 * (_optimum("III")["V_norm"] / _optimum("II")["V_norm"] - 1),
     "spring_coefficient": _spring_coefficient,
     "table_I_X_star": _x_sup_per_L,
-    "table_I_X_star_case_I": lambda: _x_bound_case_i() / 2,
+    "table_I_X_star_case_I": lambda: _x_bound_case_i() / _links_per_body(),
     "table_I_V_star": lambda: _table_i().V_star_norm,
     "table_I_f_v": lambda: _table_i().f_v_t_m,
     "table_I_eps_dreyfus": lambda: _eps("dreyfus"),

@@ -29,7 +29,7 @@ from importlib import resources
 
 from magswim.design.optimum import displacement_bound_case_I, leading_order_optimum
 from magswim.errors import ParameterError
-from magswim.paper.bound_check import leading_order_supremum
+from magswim.paper.bound_check import body_length_in_links, leading_order_supremum
 
 DATA_PACKAGE = "magswim.paper"
 DATA_FILE = "experiments.csv"
@@ -180,12 +180,13 @@ def model_bounds() -> ModelBounds:
     sup = leading_order_supremum()
     bound = displacement_bound_case_I()
     best = leading_order_optimum("III")
+    links = body_length_in_links()  # L/l
     return ModelBounds(
         X_star_norm=sup.per_L,
-        X_star_case_I_norm=bound.value / 2.0,
+        X_star_case_I_norm=bound.value / links,
         X_star_alpha=sup.alpha,
         X_star_beta=sup.beta,
-        V_star_norm=(2.0 * math.pi / best.omega) * best.V_norm / 2.0,
+        V_star_norm=(2.0 * math.pi / best.omega) * best.V_norm / links,
         f_v_t_m=best.omega / (2.0 * math.pi),
         alpha=best.alpha,
         beta=best.beta,

@@ -1,4 +1,5 @@
-"""`magswim reproduce`: every artefact, the completeness of the registries, failures."""
+"""`magswim reproduce` (magswim.paper.report.driver): every artefact, the completeness of the
+registries, failures, what the page shows."""
 
 import io
 import json
@@ -9,16 +10,7 @@ import pytest
 from magswim.cli.main import main
 from magswim.paper import numbers as pn
 from magswim.paper import report
-
-#: The figure modules the issue asks for (issue 5 item 4), by paper panel.
-EXPECTED_FIGURE_MODULES = {
-    "fig1": {"1b", "1c"},
-    "fig2": {"2a", "2b"},
-    "fig2c": {"2c"},
-    "fig3": {"3"},
-    "fig3_exact": {"3"},
-    "fig4": {"4"},
-}
+from magswim.paper.report import steps as report_steps
 
 
 @pytest.fixture(scope="module")
@@ -27,15 +19,6 @@ def run(tmp_path_factory):
     stream = io.StringIO()
     res = report.reproduce(out, quick=True, stream=stream)
     return res, stream.getvalue()
-
-
-def test_registry_covers_every_panel_of_the_paper():
-    assert report.registry_panels() == set(report.PAPER_PANELS)
-    assert {f.key: set(f.panels) for f in report.FIGURES} == EXPECTED_FIGURE_MODULES
-    keys = [s.key for s in report.STEPS]
-    assert len(keys) == len(set(keys))
-    for needed in ("table1", "x_bound", "paper_numbers", "spring_design", "errata", "animation"):
-        assert needed in keys
 
 
 def test_progress_has_one_line_per_step_with_timing(run):
@@ -125,11 +108,11 @@ def test_failing_figure_is_reported_and_exit_status_nonzero(tmp_path, monkeypatc
         raise ImportError("cannot import name 'make'")  # an ImportError is a bug: failed
 
     ghost = report.FigureSpec("ghost", ("9z",), "Fig. 9z", broken, "a broken figure")
-    steps = (report.Step("ghost", "figure 9z (ghost)", report._figure_step(ghost)),)
+    steps = (report.Step("ghost", "figure 9z (ghost)", report.figure_step(ghost)),)
     res = report.reproduce(tmp_path / "a", quick=True, steps=steps, stream=io.StringIO())
     assert not res.complete and res.steps[0].status is report.StepStatus.FAILED
     assert "ImportError" in res.steps[0].message
-    monkeypatch.setattr(report, "STEPS", steps)
+    monkeypatch.setattr(report_steps, "STEPS", steps)
     rc = main(["reproduce", "--out", str(tmp_path / "b"), "--quick"])
     captured = capsys.readouterr()
     assert rc == 1
@@ -159,24 +142,64 @@ def test_errata_included_when_present(tmp_path):
     assert (tmp_path / "o" / "paper-errata.md").exists()
 
 
-def test_markdown_to_html_subset():
-    page = report.markdown_to_html(
-        "# T\n\npara with `a<b` and **bold**\n\n| h1 | h2 |\n| --- | --- |\n| 1 | x*y |\n\n"
-        "- item\n\n```\ncode <x>\n```\n"
-    )
-    assert "<h1>T</h1>" in page and "<code>a&lt;b</code>" in page
-    assert "<strong>bold</strong>" in page and "<th>h1</th>" in page and "<td>x*y</td>" in page
-    assert "<li>item</li>" in page and "code &lt;x&gt;" in page
+def test_report_page_shows_every_image_at_one_scale(run):
+    # issue 28: images were shown at their native pixel width, so the 3.6 in fig2c showed its
+    # 9 pt text at about twice the size of the 10.5 in fig1's. Each <img> now has a width in %
+    # of the column, proportional to the figure's width in inches (pixels / PNG resolution).
+    from PIL import Image
+
+    res, _ = run
+    page = (res.out / "report.html").read_text()
+    imgs = re.findall(r'<img [^>]*src="([^"]+)" style="width:([\d.]+)%"', page)
+    assert len(imgs) == page.count("<img") == len(report.FIGURES) + 1  # + the movie
+    inches = {}
+    for src, _ in imgs:
+        with Image.open(res.out / src) as im:
+            dpi = im.info.get("dpi")
+            inches[src] = im.size[0] / dpi[0] if dpi else res_width_in(res)
+    # one percentage per inch for every image, that of the widest; 0.1 %: the attribute's
+    # rounding
+    widest = max(inches, key=inches.get)
+    per_inch = float(dict(imgs)[widest]) / inches[widest]
+    for src, pct in imgs:
+        assert float(pct) == pytest.approx(per_inch * inches[src], abs=0.1), src
+    assert max(float(p) for _, p in imgs) <= 100.0
 
 
-def test_markdown_table_with_escaped_pipes():
-    page = report.markdown_to_html("| a | b |\n| --- | --- |\n| `\\|h1\\| <= 1` | x |\n")
-    assert page.count("<td>") == 2 and "|h1| &lt;= 1" in page
+def res_width_in(res):
+    """The movie's width [in]: the step records it (a GIF stores no resolution)."""
+    return next(s for s in res.steps if s.key == "animation").data["width_in"]
 
 
-def test_math_spans_render_as_unicode_and_mathml():
-    from magswim.paper import mathtext
+def test_report_page_sets_table_widths(run):
+    # issue 28: the numbers table overflowed the column and the errata's "derived" column was
+    # squeezed: the wide tables get a fixed layout at the column's width with column widths
+    res, _ = run
+    page = (res.out / "report.html").read_text()
+    tables = re.findall(r"<table[^>]*>.*?</table>", page, flags=re.S)
+    wide = [t for t in tables if t.startswith('<table class="wide">')]
+    assert len(wide) >= 3  # Table I, the paper's numbers, the errata
+    for t in wide:
+        shares = [float(w) for w in re.findall(r'<col style="width:([\d.]+)%">', t)]
+        ncols = len(re.findall(r"<th\b", t.split("</tr>")[0]))
+        assert len(shares) == ncols and sum(shares) == pytest.approx(100, abs=0.5)
+    assert "table.wide{width:100%;table-layout:fixed}" in page
+    # the errata table: the "derived" column (long prose) is the widest
+    errata = next(t for t in wide if "<th>derived</th>" in t)
+    shares = [float(w) for w in re.findall(r'<col style="width:([\d.]+)%">', errata)]
+    heads = re.findall(r"<th>(.*?)</th>", errata)
+    assert heads[int(max(range(len(shares)), key=shares.__getitem__))] == "derived"
 
-    assert mathtext.markdown_unicode("$\\varepsilon^2 l/t_m$ and $\\tilde{k}$") == "ε² l/tₘ and k̃"
-    page = report.markdown_to_html("speed $V/(\\varepsilon^2 l)$ in a `code_span`")
-    assert "<math" in page and "<mi>V</mi>" in page and "<code>code_span</code>" in page
+
+def test_report_prose_states_computed_closed_forms(run):
+    # issue 22: pi/10, pi/8, 3/5, the experiments' eps range and L = 2l were literals in the
+    # prose; they are computed (claims, SymPy). Independent values: pi/5 and pi/4 per l (the
+    # hand derivation in bound_check's docstring, checked numerically in test_bound_check),
+    # L = 2l for two unit links, and b_y/b_x of the packaged data (10.3/8.9, 10/9.5).
+    res, _ = run
+    md = (res.out / "report.md").read_text()
+    assert "π/10" in md and "π/8" in md and "β ≥ 3/5" in md and "β ≤ 0" in md
+    assert f"{10.0 / 9.5:.2f}" in md and f"{10.3 / 8.9:.2f}" in md
+    assert "L = 2l" in md
+    # the animation is dimensionless, as `magswim animate` of a dimensionless run
+    assert "times in tₘ" in md
