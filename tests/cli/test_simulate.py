@@ -54,11 +54,10 @@ def test_device_run_in_seconds_and_micrometres(tmp_path, figures):
     np.testing.assert_allclose(fig.axes[2].get_lines()[0].get_xdata(), data[:, 1] / 1e-6)
 
 
-@pytest.mark.parametrize(
-    ("length", "unit"),
-    [(2.0, "m"), (0.02, "mm"), (20e-6, "µm"), (1e-6, "µm"), (5e-8, "nm"), (1e-12, "nm")],
-)
-def test_display_length(length, unit):
-    u, size = cmd.display_length(length)
-    assert u == unit
-    assert length / size >= 1 or unit == "nm"
+def test_physical_flags_in_a_fitting_prefix(tmp_path):
+    # as magswim animate: a 10 um link given in metres is shown in µm (1e-6 m per unit)
+    from magswim.cli.main import build_parser
+
+    args = build_parser().parse_args(["simulate", "--length", "1e-5", "--out", str(tmp_path / "a")])
+    prob = cmd.problem_from_args(args)
+    assert cmd.plot_length_unit(args, prob) == ("µm", pytest.approx(1e-6))

@@ -83,17 +83,18 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.set_defaults(func=run)
 
 
-#: Length units of the PNG of a physical run: the largest whose value of the body length is >= 1.
-DISPLAY_LENGTHS = (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9))
+def plot_length_unit(args: argparse.Namespace, prob) -> tuple[str, float]:  # noqa: ANN001
+    """``(label, metres per unit)`` of the lengths in the PNG, as ``magswim animate`` shows them:
+    ``l`` for a dimensionless run; for a physical one the unit of the device file's link length,
+    else the SI prefix that fits the link length (``µm`` for a 10 um link)."""
+    if prob.mode == "dimensionless":
+        return "l", 1.0
+    from magswim.parameters import device_units as du
 
-
-def display_length(body_length_m: float) -> tuple[str, float]:
-    """``(unit, metres per unit)`` in which a body of ``body_length_m`` [m] reads between 1 and
-    1000 (``"µm", 1e-6`` for a 20 um device); metres beyond the table's range."""
-    for unit, size in DISPLAY_LENGTHS:
-        if body_length_m >= size:
-            return unit, size
-    return DISPLAY_LENGTHS[-1]
+    device = getattr(args, "device", None)
+    given = du.units_of_source(device).get("link1.length") if device else None
+    unit = given or du.fitting_unit(prob.length, "length")
+    return du.unit_label(unit), du.si_factor(unit)
 
 
 def _t_end(args: argparse.Namespace, prob) -> float:  # noqa: ANN001 - a _common.Problem
@@ -149,11 +150,10 @@ def _check_work(args: argparse.Namespace, prob, t_end: float) -> float:  # noqa:
     return n_periods
 
 
-def _write(traj, stem: Path, names: str, prob, plot: bool) -> list[str]:  # noqa: ANN001
-    """Write ``STEM.csv`` and (unless ``plot`` is false) ``STEM.png``/``.pdf``. The CSV is in
+def _write(traj, stem: Path, names: str, prob, plot: tuple[str, float] | None) -> list[str]:  # noqa: ANN001
+    """Write ``STEM.csv`` and (unless ``plot`` is None) ``STEM.png``/``.pdf``. The CSV is in
     SI (``s``, ``m``) for a physical run and in ``t_m``, ``l`` for a dimensionless one; the
-    figure uses the same time unit and, for a physical run, the length unit of
-    :func:`display_length`."""
+    figure uses the same time unit and the length unit ``plot`` (:func:`plot_length_unit`)."""
     stem.parent.mkdir(exist_ok=True)
     csv = stem.with_suffix(".csv")
     data = np.column_stack([traj.t, traj.q])
@@ -162,15 +162,11 @@ def _write(traj, stem: Path, names: str, prob, plot: bool) -> list[str]:  # noqa
     header = f"t [{tu}],x [{lu}],y [{lu}],{angles}"
     np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.12g")
     files = [str(csv)]
-    if plot:
+    if plot is not None:
         from magswim.paper.figures.fig1 import plot_trajectory
         from magswim.plotting.style import save
 
-        unit, size = (
-            display_length(float(sum(prob.swimmer.lengths)))
-            if prob.mode == "physical"
-            else ("l", 1.0)
-        )
+        unit, size = plot
         fig = plot_trajectory(traj, time_unit=tu, length_unit=unit, length_scale=size)
         files += [str(p) for p in save(fig, stem.with_suffix(".png"))]
     return files
@@ -196,7 +192,8 @@ def run(args: argparse.Namespace) -> int:
         max_nfev=int(5e4 + 2e3 * max(n_periods, 1.0)),
         progress=sys.stderr.isatty() and n_periods > PROGRESS_PERIODS,
     )
-    files = _write(traj, stem, names, prob, not args.no_plot)
+    plot = None if args.no_plot else plot_length_unit(args, prob)
+    files = _write(traj, stem, names, prob, plot)
     summary = {
         "files": files,
         "t_end": t_end,
