@@ -123,7 +123,6 @@ CASES = [
     ("sweep-out-missing", ["sweep", "--alpha", "1", "--omega", "1"], "--out"),
     # --- sweep: files
     ("sweep-out-unwritable", _sweep(out="{file}/s.nc"), "writable"),
-    ("sweep-resume-missing", _sweep("--resume", out="{tmp}/none.nc"), "resume"),
     ("sweep-resume-corrupt", _sweep("--resume", out="{corrupt}"), "corrupt"),
     ("sweep-resume-other", _sweep("--alpha", "2", "--resume", out="{sweep}"), "another sweep"),
     ("sweep-exists-no-resume", _sweep(out="{sweep}"), "exists"),

@@ -66,8 +66,10 @@ def test_bad_output_and_resume_errors(tmp_path, capsys):
     base = ["sweep", "--alpha", "1", "--omega", "1", "--workers", "1"]
     assert main(base + ["--out", str(tmp_path / "no" / "x.nc")]) == 2
     assert "writable" in capsys.readouterr().err
-    assert main(base + ["--out", str(tmp_path / "missing.nc"), "--resume"]) == 2
-    assert "resume" in capsys.readouterr().err
+    # --resume where nothing was ever written starts, with one note (issue 21)
+    assert main(base + ["--out", str(tmp_path / "missing.nc"), "--resume"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "nothing was saved" in err[0] and "starting" in err[0]
     corrupt = tmp_path / "c.nc"
     corrupt.write_text("not a netcdf file")
     assert main(base + ["--out", str(corrupt), "--resume"]) == 2

@@ -101,7 +101,7 @@ def test_a_chunk_whose_future_fails_once_is_submitted_again(monkeypatch, tmp_pat
     # copied, so the count cannot live in memory).
     distributed = pytest.importorskip("distributed")
     from magswim import sweep
-    from magswim.sweeps import executors as ex
+    from magswim.sweeps import tasks as ex
 
     kw = dict(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=[1.0, 2.0], chunk_size=2)
     reference = sweep(**kw, n_workers=1)

@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from magswim.errors import SolverStatus
 from magswim.model.chain import ChainModel
 from magswim.solvers.periodic import periodic_orbit
 from magswim.sweeps import open_sweep, status_summary, sweep
-from magswim.sweeps.executors import POINT_ERROR, cpu_count, local_workers, solve_points
+from magswim.sweeps.executors import cpu_count, local_workers
+from magswim.sweeps.tasks import solve_points
 
 
 def test_one_impossible_point_does_not_spoil_its_chunk(tmp_path):
@@ -16,7 +18,7 @@ def test_one_impossible_point_does_not_spoil_its_chunk(tmp_path):
     out = tmp_path / "s.zarr"
     ds = sweep(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=omega, out=out, n_workers=1)
     status = ds["status"].values[:, 0, 0, 0, :]
-    assert np.all(status[:, 0] == POINT_ERROR) and np.all(status[:, 1:] == 0)
+    assert np.all(status[:, 0] == SolverStatus.POINT_ERROR.code) and np.all(status[:, 1:] == 0)
     assert np.all(np.isnan(ds["X"].values[:, 0, 0, 0, 0]))
     assert status_summary(ds) == {"point_error": 2, "success": 6}
     assert "point_error" in ds["status"].attrs["flag_meanings"]

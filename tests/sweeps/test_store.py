@@ -128,9 +128,11 @@ def test_resume_after_a_killed_start_up_starts_and_cleans(tmp_path):
     res = run_sweep(out=out, resume=True, **KW)
     assert res.points_computed == 60 and "starting" in res.notes[0]
     assert not stale.exists()
-    # a path with nothing at all is still an error: probably a typo
-    with pytest.raises(ParameterError, match="resume"):
-        sweep(out=tmp_path / "typo.zarr", resume=True, **KW)
+    # a path never written simply starts too (issue 21), saying so
+    new = run_sweep(out=tmp_path / "new.zarr", resume=True, **KW)
+    assert new.points_computed == 60 and new.notes == [
+        f"nothing was saved in {tmp_path / 'new.zarr'} yet: starting"
+    ]
 
 
 @pytest.mark.parametrize("name", ["fifo", "fifo.nc"])
@@ -197,7 +199,7 @@ def test_export_refuses_an_unfinished_store(tmp_path, capsys):
 
 MEMORY_PROBE = """
 import resource, sys, numpy as np
-from magswim.sweeps import executors, sweep
+from magswim.sweeps import sweep, tasks
 
 def fake(alpha, beta, eps, omega, drag_ratio, options=None):
     n = np.size(alpha)
@@ -205,7 +207,7 @@ def fake(alpha, beta, eps, omega, drag_ratio, options=None):
             "status": np.zeros(n, dtype=np.int8), "n_harmonics": np.ones(n, dtype=np.int16),
             "floquet_max": np.zeros(n)}
 
-executors.solve_points = fake  # a fast stand-in: only the sweep's own memory is measured
+tasks.solve_points = fake  # a fast stand-in: only the sweep's own memory is measured
 a, out = int(sys.argv[1]), sys.argv[2]  # a x 10 a points: the axes stay short
 sweep(alpha=np.linspace(1, 20, a), beta=0.0, eps=0.4, omega=np.geomspace(0.1, 10, 10 * a),
       out=out, n_workers=1, chunk_size=1000)

@@ -12,7 +12,7 @@ import pytest
 
 from magswim import ChainModel, FourierField, periodic_orbit, sweep
 from magswim.errors import ParameterError
-from magswim.sweeps.executors import waveform_shape
+from magswim.sweeps.tasks import waveform_shape
 from magswim.theory.waveform import leading_order_speed
 
 BY_SIN = np.array([0.3, 0.0, 0.1])

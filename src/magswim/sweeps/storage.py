@@ -8,13 +8,17 @@ import hashlib
 import json
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from magswim import theory
-from magswim.errors import ParameterError, SolverStatus, cf_flag_attributes
+from magswim.errors import ParameterError, cf_flag_attributes, label_of, ok
+from magswim.parameters import units
 from magswim.sweeps.grid import AXIS_ATTRS, PHYS_OMEGA, Chunk, Grid
+
+if TYPE_CHECKING:  # xarray is imported when a dataset is made (not by a sweep to a file)
+    import xarray as xr
 
 #: Format version of sweep stores and files (2: Zarr store with chunk checksums; NetCDF export).
 FILE_VERSION = 2
@@ -156,6 +160,14 @@ def _leading_order_waveform(
     return vn * 2.0 * np.pi / omega, vn, stable
 
 
+def _scales(dimless: Mapping[str, np.ndarray]) -> units.ReferenceScales:
+    """The reference scales of a physical chunk's points (two equal links of ``length``, so
+    ``l`` is that length and the body twice it; ``t_m`` from :func:`units.to_dimensionless`,
+    computed by :meth:`~magswim.sweeps.grid.Grid.points`): arrays over the points."""
+    length = np.asarray(dimless["length"], dtype=float)
+    return units.ReferenceScales(length, np.asarray(dimless["t_m"]), (), 2.0 * length)  # type: ignore[arg-type]
+
+
 def chunk_values(
     grid: Grid,
     chunk: Chunk,
@@ -196,12 +208,29 @@ def chunk_values(
             vals["beta"] = dimless["beta"]
             vals["omega_tm"] = dimless["omega"]
             vals["t_m"] = dimless["t_m"]
-            vals["X_physical"] = res["X"] * dimless["length"]
-            vals["V_physical"] = res["V"] * dimless["length"] / dimless["t_m"]
+            si = units.si_gait(res["X"], res["V"], _scales(dimless))
+            vals["X_physical"], vals["V_physical"] = si["X_m"], si["V_m_per_s"]
     specs = variable_specs(grid.mode)
     return {
         name: np.asarray(vals[name], dtype=dt).reshape(chunk.shape)
         for name, (dt, _, _) in specs.items()
+    }
+
+
+def chunk_summary(values: Mapping[str, np.ndarray]) -> dict[str, object]:
+    """What the sweep counts of one chunk's ``values``: the points ``done``, their number per
+    status code (``codes``), and the range ``lo``, ``hi`` of the finite ``X_norm`` of the points
+    solved with success (``None`` when there is none)."""
+    done = np.asarray(values["done"]) == 1
+    status = np.asarray(values["status"])
+    codes, counts = np.unique(status[done], return_counts=True)
+    xn = np.asarray(values["X_norm"])[done & ok(status)]
+    xn = xn[np.isfinite(xn)]
+    return {
+        "done": int(done.sum()),
+        "codes": dict(zip(codes.tolist(), counts.tolist(), strict=True)),
+        "lo": float(xn.min()) if xn.size else None,
+        "hi": float(xn.max()) if xn.size else None,
     }
 
 
@@ -232,6 +261,8 @@ class MemoryResult:
             arr[chunk.region] = values[name]
 
     def dataset(self) -> xr.Dataset:
+        import xarray as xr
+
         g = self.grid
         ds = xr.Dataset(coords={a: (a, g.coords[a], axis_attrs(g.mode, a)) for a in g.axes})
         for name, (_, _, attrs) in self.specs.items():
@@ -254,6 +285,8 @@ def open_sweep(path: str | Path, *, sweep_id: str | None = None) -> xr.Dataset:
         When the path cannot be read as a sweep (corrupt), is not a magswim sweep, or its
         ``sweep_id`` differs from ``sweep_id`` (another sweep).
     """
+    import xarray as xr
+
     path = Path(path)
     try:
         if path.is_dir():
@@ -285,12 +318,8 @@ def open_sweep(path: str | Path, *, sweep_id: str | None = None) -> xr.Dataset:
 
 
 def status_summary(ds: xr.Dataset) -> dict[str, int]:
-    """Number of points per solver status (names of :class:`SolverStatus`, and
-    ``point_error``), over the points done."""
-    counts: dict[int, int] = {}
-    done = ds["done"].values == 1
-    codes, n = np.unique(ds["status"].values[done], return_counts=True)
-    for c, k in zip(codes, n, strict=True):
-        counts[int(c)] = int(k)
-    labels = {s.code: s.label for s in SolverStatus}
-    return {labels[c]: k for c, k in counts.items() if c in labels}
+    """Number of points per solver status (labels of :class:`~magswim.errors.SolverStatus`,
+    ``point_error`` included), over the points done."""
+    done = ds["status"].values[ds["done"].values == 1]
+    codes, n = np.unique(done, return_counts=True)
+    return {str(label_of(int(c))): int(k) for c, k in zip(codes, n, strict=True)}

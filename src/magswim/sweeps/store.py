@@ -26,7 +26,6 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from magswim.errors import ParameterError
 from magswim.sweeps.grid import Grid
@@ -36,12 +35,21 @@ from magswim.sweeps.storage import (
     checksum,
     dataset_attrs,
     is_store,
-    open_sweep,
     variable_specs,
 )
 
 #: Checksums per Zarr chunk of ``chunk_checksum`` (each update rewrites one such block, 8 KiB).
 CHECKSUM_BLOCK = 1024
+#: Zarr's chunk key encodings: ``"nested"`` (its default, ``c/0/0/1``: a directory per index)
+#: for a store that is the sweep's result, ``"flat"`` (``c.0.0.1``: every chunk file in its
+#: array's directory) for the working store of a NetCDF sweep, which is removed when the file
+#: is written: removing a directory costs about 4 ms on a filesystem mounted with ``discard``
+#: (the development machine; a file 0.05 ms), so the 2,000 directories of a 200 x 200 grid's
+#: nested store took 6-8 s to remove, more than the sweep's compute.
+CHUNK_KEYS = {
+    "nested": {"name": "default", "separator": "/"},
+    "flat": {"name": "default", "separator": "."},
+}
 #: The file locked while a sweep writes: the store's own root metadata (never rewritten after
 #: creation), so the lock needs no file of its own.
 LOCK_NAME = "zarr.json"
@@ -203,9 +211,11 @@ class Store:
         options: Mapping[str, object],
         *,
         replace: bool = False,
+        keys: str = "nested",
     ) -> Store:
         """A new store at ``path``, built beside it and renamed into place. With ``replace``,
-        an existing store (or empty directory) there is replaced (after taking its lock)."""
+        an existing store (or empty directory) there is replaced (after taking its lock).
+        ``keys`` names the chunk key encoding (:data:`CHUNK_KEYS`)."""
         import zarr
 
         old_lock = None
@@ -245,6 +255,7 @@ class Store:
                     fill_value=fill,
                     dimension_names=list(grid.axes),
                     attributes=_json_attrs(attrs),
+                    chunk_key_encoding=CHUNK_KEYS[keys],
                 )
             root.create_array(
                 "chunk_checksum",
@@ -254,6 +265,7 @@ class Store:
                 fill_value=0,
                 dimension_names=["chunk"],
                 attributes={"long_name": "BLAKE2b-64 checksum of each chunk (0: not written)"},
+                chunk_key_encoding=CHUNK_KEYS[keys],
             )
             lock = Lock(tmp / LOCK_NAME, what=str(path))  # after the arrays: root metadata final
             trash = None
@@ -298,9 +310,14 @@ class Store:
 
     # -- chunks -------------------------------------------------------------------------------
     def write(self, k: int, values: Mapping[str, np.ndarray]) -> None:
-        """Write chunk ``k``'s values as their region (``done`` last), then its checksum."""
-        write_region(self.arrays, self.names, self.grid.chunk(k).region, values)
-        self.commit(k, checksum(values, self.names))
+        """Write chunk ``k``: its values as their region and its checksum, then ``done``.
+        ``done`` last marks the chunk finished, so a chunk marked done always has its checksum
+        (a sweep killed before ``done`` leaves a chunk :meth:`verify` computes again)."""
+        region = self.grid.chunk(k).region
+        value = np.uint64(checksum(values, self.names))
+        # the values and the checksum together (one round trip of Zarr's event loop), then done
+        write_region(self.arrays, self.names[:-1], region, values, (self.checksums, k, value))
+        write_region(self.arrays, self.names[-1:], region, values)
 
     def commit(self, k: int, value: int) -> None:
         """Record chunk ``k``'s checksum (after its values are on disk)."""
@@ -310,31 +327,52 @@ class Store:
         region = self.grid.chunk(k).region
         return {name: np.asarray(self.arrays[name][region]) for name in self.names}
 
+    def _sums(self, b: int) -> np.ndarray | None:
+        """The checksums of block ``b`` (from chunk ``b``), or ``None`` when the block cannot be
+        read: it is then reset to zeros (no checksum), so that recording the checksums of its
+        recomputed chunks writes a fresh block instead of updating the unreadable one."""
+        size = min(CHECKSUM_BLOCK, self.grid.n_chunks - b)
+        try:
+            return np.asarray(self.checksums[b : b + size], dtype=np.uint64)
+        except Exception:  # noqa: BLE001 - corrupt compressed data, a truncated file...
+            self.checksums[b : b + size] = np.zeros(size, dtype=np.uint64)  # a whole-block write
+            return None
+
+    def _check(self, k: int, expected: int) -> tuple[str, dict[str, np.ndarray] | None]:
+        """``"good"`` (with the values), ``"unfinished"`` (a checksum but ``done`` not yet
+        written: killed in between) or ``"corrupt"`` (values that do not match or cannot be
+        read)."""
+        try:
+            values = self.read(k)
+        except Exception:  # noqa: BLE001 - unreadable chunk (corrupt compressed data)
+            return "corrupt", None
+        if checksum(values, self.names) == expected:
+            return "good", values
+        if not np.any(values["done"]):
+            return "unfinished", None
+        return "corrupt", None
+
     def verify(self, on_chunk=None) -> tuple[np.ndarray, list[int]]:  # noqa: ANN001
         """Check every chunk that has a checksum: returns the mask of good chunks and the
-        numbers of corrupt ones (values that do not match their checksum, or unreadable).
-        ``on_chunk(k, values)`` is called with every good chunk's values."""
+        numbers of corrupt ones (values that do not match their checksum, or unreadable, or
+        in a block of checksums that cannot be read). ``on_chunk(k, values)`` is called with
+        every good chunk's values."""
         n = self.grid.n_chunks
         good = np.zeros(n, dtype=bool)
         corrupt: list[int] = []
         for b in range(0, n, CHECKSUM_BLOCK):
-            try:
-                sums = np.asarray(self.checksums[b : b + CHECKSUM_BLOCK], dtype=np.uint64)
-            except Exception:  # noqa: BLE001 - an unreadable checksum block: recompute its chunks
-                sums = np.zeros(min(CHECKSUM_BLOCK, n - b), dtype=np.uint64)
-                corrupt.extend(range(b, b + sums.size))
+            sums = self._sums(b)
+            if sums is None:
+                corrupt.extend(range(b, min(b + CHECKSUM_BLOCK, n)))
+                continue
             for i in np.flatnonzero(sums):
                 k = int(b + i)
-                try:
-                    values = self.read(k)
-                    ok = checksum(values, self.names) == int(sums[i])
-                except Exception:  # noqa: BLE001 - unreadable chunk (corrupt compressed data)
-                    ok = False
-                if ok:
+                state, values = self._check(k, int(sums[i]))
+                if state == "good":
                     good[k] = True
                     if on_chunk is not None:
                         on_chunk(k, values)
-                else:
+                elif state == "corrupt":
                     corrupt.append(k)
         return good, corrupt
 
@@ -342,19 +380,23 @@ class Store:
         self.lock.release()
 
 
-def write_region(arrays, names: list[str], region, values: Mapping[str, np.ndarray]) -> None:  # noqa: ANN001
-    """Write one chunk's ``values`` into their ``region`` of the Zarr ``arrays``: every variable
-    concurrently (on Zarr's own event loop), then ``done`` (the last name) once they are on
-    disk. Each chunk file is written to a temporary file and renamed by Zarr."""
+def write_region(arrays, names: list[str], region, values: Mapping[str, np.ndarray],
+                 also=None) -> None:  # noqa: ANN001  # fmt: skip
+    """Write the variables ``names`` of one chunk's ``values`` into their ``region`` of the
+    Zarr ``arrays``, concurrently (on Zarr's own event loop), and ``also`` (``(array, index,
+    value)``: the chunk's checksum) with them; they are on disk when it returns. Each chunk
+    file is written to a temporary file and renamed by Zarr."""
     import asyncio
 
     from zarr.core.sync import sync
 
-    async def put(subset: list[str]) -> None:
-        await asyncio.gather(*(arrays[n].async_array.setitem(region, values[n]) for n in subset))
+    async def put() -> None:
+        jobs = [arrays[n].async_array.setitem(region, values[n]) for n in names]
+        if also is not None:
+            jobs.append(also[0].async_array.setitem(also[1], also[2]))
+        await asyncio.gather(*jobs)
 
-    sync(put(names[:-1]))
-    sync(put(names[-1:]))
+    sync(put())
 
 
 _OPEN: dict[str, dict[str, object]] = {}
@@ -371,73 +413,11 @@ def write_on_worker(path: str, grid: Grid, k: int, values: Mapping[str, np.ndarr
     if arrays is None:
         root = zarr.open_group(path, mode="r+", zarr_format=3)
         arrays = _OPEN[path] = {n: root[n] for n in names}
-    write_region(arrays, names, grid.chunk(k).region, values)
+    region = grid.chunk(k).region
+    write_region(arrays, names[:-1], region, values)
+    write_region(arrays, names[-1:], region, values)  # done last: the chunk is finished
     return checksum(values, names)
 
 
 def _json_attrs(attrs: Mapping[str, object]) -> dict[str, object]:
     return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in attrs.items()}
-
-
-def export(store: str | Path, out: str | Path, *, overwrite: bool = False) -> Path:
-    """Write the finished sweep in ``store`` to one NetCDF file ``out`` (atomically: a
-    temporary file beside it, then :func:`os.replace`). Every chunk is verified first.
-
-    Raises
-    ------
-    ParameterError
-        When ``store`` is not a store, is being written, has missing or corrupt chunks, or
-        ``out`` exists (without ``overwrite``) or is not a regular file.
-    """
-    store, out = Path(store), Path(out)
-    if not is_store(store):
-        raise ParameterError("STORE", str(store), "a magswim sweep store (a directory)")
-    if out.suffix != ".nc":
-        raise ParameterError("OUT", str(out), "a NetCDF file name ending in .nc")
-    kind = check_target("OUT", out, want="file", replace=overwrite)
-    if kind is not None and not overwrite:
-        raise ParameterError("OUT", str(out), "a new file (it exists: pass --overwrite)")
-    s = Store.open(store)
-    try:
-        good, corrupt = s.verify()
-        if corrupt:
-            raise ParameterError(
-                "STORE",
-                str(store),
-                "a store whose chunks match their checksums",
-                f"{len(corrupt)} corrupt chunk(s): run the sweep again with --resume",
-            )
-        if not good.all():
-            raise ParameterError(
-                "STORE",
-                str(store),
-                "a finished sweep",
-                f"{int((~good).sum())} of {good.size} chunks not done: finish it with --resume",
-            )
-        write_netcdf(s, out)
-    finally:
-        s.close()
-    return out
-
-
-def write_netcdf(store: Store, out: Path) -> None:
-    """Stream the store into a NetCDF file (dask, a few chunks in memory), atomically."""
-    ds = xr.open_zarr(store.path, consolidated=False, chunks="auto", zarr_format=3)
-    ds = ds.drop_vars("chunk_checksum")
-    encoding = {name: {"zlib": True, "complevel": 1} for name in ds.data_vars}
-    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
-    import dask
-
-    try:
-        # this thread, a chunk at a time: never a distributed client that happens to be the
-        # default one (e.g. of a cluster that is gone)
-        with dask.config.set(scheduler="synchronous"):
-            ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, out)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    # a quick look that it reads back as the same sweep
-    open_sweep(out, sweep_id=str(store.attrs["sweep_id"]))

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 
 import numpy as np
@@ -231,7 +232,7 @@ def _note(text: str) -> None:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from magswim.sweeps.store import export
+    from magswim.sweeps.netcdf import export
 
     if len(args.action) != 3 or args.action[0] != "export":
         raise ParameterError(
@@ -291,6 +292,10 @@ def run(args: argparse.Namespace) -> int:
             check_size(math.prod(sizes), workers, max_points)  # type: ignore[arg-type]
         return _dimensionless(args, common)
     except SweepInterrupted as exc:
+        # the process is about to exit: a second Ctrl-C from here on changes nothing (it used
+        # to interrupt the exit's clean-up with a traceback)
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, signal.SIG_IGN)
         print(f"magswim: {exc}", file=sys.stderr, flush=True)
         return exc.exit_code
 
@@ -326,16 +331,15 @@ def _dimensionless(args: argparse.Namespace, common: dict) -> int:
 
 def _report(args: argparse.Namespace, res) -> int:  # noqa: ANN001
     """Print the summary of a finished sweep (counted chunk by chunk, not read back)."""
-    ds = res.dataset
     counts = res.status
     summary = {
         "out": args.out,
-        "dims": {k: int(v) for k, v in ds.sizes.items()},
+        "dims": {k: int(v) for k, v in res.dims.items()},
         "points": int(res.points),
         "points_done": int(res.points_done),
         "points_computed": int(res.points_computed),
         "status": counts,
-        "elapsed_s": ds.attrs["elapsed_s"],
+        "elapsed_s": res.elapsed_s,
         "X_norm_min": res.X_norm_min,
         "X_norm_max": res.X_norm_max,
         "chunks_recomputed": len(res.chunks_recomputed),
