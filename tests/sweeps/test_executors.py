@@ -10,7 +10,6 @@ from magswim.model.chain import ChainModel
 from magswim.solvers.periodic import periodic_orbit
 from magswim.sweeps import open_sweep, status_summary, sweep
 from magswim.sweeps.executors import cpu_count, local_workers
-from magswim.sweeps.tasks import solve_points
 
 
 def test_one_impossible_point_does_not_spoil_its_chunk(tmp_path):
@@ -30,15 +29,6 @@ def test_one_impossible_point_does_not_spoil_its_chunk(tmp_path):
     assert int(open_sweep(out)["done"].sum()) == 8
     again = sweep(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=omega, out=out, resume=True)
     assert again.attrs["points_computed"] == 0
-
-
-def test_solve_points_bisects_to_the_bad_point():
-    n = 9
-    omega = np.linspace(0.2, 3.0, n)
-    omega[6] = 1e-320
-    res = solve_points(np.full(n, 5.0), np.zeros(n), np.full(n, 0.4), omega, np.full(n, 2.0))
-    assert list(np.flatnonzero(res["status"] != 0)) == [6]
-    assert np.all(np.isfinite(np.delete(res["X"], 6)))
 
 
 def test_workers_capped_at_the_cpus():

@@ -5,6 +5,7 @@ resumed sweep equals an uninterrupted one."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -34,12 +35,14 @@ def _done(path) -> int:
 
 
 @pytest.mark.parametrize(
-    ("sig", "to_group", "code"),
-    [(signal.SIGINT, True, 130), (signal.SIGINT, True, 130), (signal.SIGTERM, False, 143),
-     (signal.SIGTERM, True, 143)],
-    ids=["sigint-group", "sigint-group-again", "sigterm", "sigterm-group"],
+    ("sig", "to_group", "code", "times"),
+    [(signal.SIGINT, True, 130, 1), (signal.SIGINT, True, 130, 3), (signal.SIGTERM, False, 143, 1),
+     (signal.SIGTERM, True, 143, 1)],
+    ids=["sigint-group", "sigint-group-three-times", "sigterm", "sigterm-group"],
 )  # fmt: skip
-def test_signal_saves_and_says_how_to_resume(tmp_path, full, sig, to_group, code):
+def test_signal_saves_and_says_how_to_resume(tmp_path, full, sig, to_group, code, times):
+    """``times``: Ctrl-C pressed again while the sweep stops (at once, then 0.2 s later): still
+    one line and exit 130 (a second Ctrl-C used to print a 52-line traceback, issue 21)."""
     out = tmp_path / "s.zarr"
     lo, hi, num = OMEGA
     cmd = [sys.executable, "-m", "magswim.cli.main", "sweep", "--alpha", "1,5,20",
@@ -56,6 +59,10 @@ def test_signal_saves_and_says_how_to_resume(tmp_path, full, sig, to_group, code
             os.killpg(proc.pid, sig)  # the sweep and its worker processes, as Ctrl-C does
         else:
             proc.send_signal(sig)
+        for i in range(1, times):  # again, while it cleans up (and while it exits)
+            time.sleep(0.2 * (i - 1))
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, sig)
         stdout, stderr = proc.communicate(timeout=30)  # no hang
     finally:
         if proc.poll() is None:
@@ -78,3 +85,48 @@ def test_signal_saves_and_says_how_to_resume(tmp_path, full, sig, to_group, code
     resumed = sweep(out=out, resume=True, n_workers=2, **kw)
     assert resumed.attrs["points_computed"] == 1200 - saved
     np.testing.assert_array_equal(resumed["X"].values, full["X"].values)
+
+
+def test_a_second_signal_while_stopping_is_only_counted():
+    from magswim.sweeps.interrupt import Signals, Stop
+
+    with Signals() as sig:
+        with pytest.raises(Stop):
+            signal.raise_signal(signal.SIGINT)
+        signal.raise_signal(signal.SIGINT)  # while the sweep stops: no second Stop
+        signal.raise_signal(signal.SIGTERM)
+    assert (sig.signum, sig.count) == (signal.SIGINT, 3)
+    with Signals() as sig, pytest.raises(Stop):  # a first signal while a chunk is written
+        with sig.shield():
+            signal.raise_signal(signal.SIGTERM)
+            written = True  # the block goes on to its end
+    assert written and sig.signum == signal.SIGTERM
+
+
+def test_interrupted_before_the_store_exists_says_so_and_resume_starts(tmp_path, monkeypatch):
+    """A signal during the store's creation (issue 21: "0 of 3,000 points saved in X.nc.zarr;
+    rerun with --resume", then --resume refused "nothing there"): the message says nothing was
+    saved, and --resume (or the same command) starts."""
+    from magswim.sweeps import interrupt, store
+
+    real = store.Store.create.__func__
+
+    def create(cls, *args, **kwargs):  # noqa: ANN001, ANN202
+        signal.raise_signal(signal.SIGINT)  # the handler stops the sweep inside the creation
+        return real(cls, *args, **kwargs)
+
+    out = tmp_path / "x.nc"
+    kw = dict(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=[0.5, 1.0, 2.0], n_workers=1)
+    monkeypatch.setattr(store.Store, "create", classmethod(create))
+    with pytest.raises(interrupt.SweepInterrupted) as info:
+        sweep(out=out, **kw)
+    monkeypatch.undo()
+    msg = str(info.value)
+    assert (
+        info.value.where is None
+        and "before anything was saved" in msg
+        and "points saved" not in msg
+    )
+    assert not [p.name for p in tmp_path.iterdir()]  # nothing left behind, no temporary
+    resumed = sweep(out=out, resume=True, **kw)
+    assert resumed.attrs["points_computed"] == 6

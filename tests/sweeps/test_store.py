@@ -4,6 +4,7 @@ the NetCDF export."""
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -74,6 +75,24 @@ def test_random_bytes_in_a_chunk_are_found_and_recomputed(tmp_path, reference, c
     assert main(argv) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("magswim: note:") and "checksum" in err[0]
+
+
+def test_garbage_in_the_checksum_block_recomputes_its_chunks(tmp_path, reference, capsys):
+    """Issue 21: a ``chunk_checksum`` chunk starting with 64 garbage bytes made ``--resume``
+    fail ("Zstd decompression error") when it recorded a recomputed chunk's checksum."""
+    out = tmp_path / "s.zarr"
+    sweep(out=out, **KW)
+    block = out / "chunk_checksum" / "c" / "0"  # the checksums of all 6 chunks
+    block.write_bytes(np.random.default_rng(2).bytes(64) + block.read_bytes()[64:])
+    argv = ["sweep", "--alpha", "1,5", "--omega", "0.1:10:30:log", "--workers", "1",
+            "--chunk-size", "10", "--out", str(out), "--resume", "--no-progress",
+            "--json"]  # fmt: skip
+    assert main(argv) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["points_computed"] == 60 and summary["chunks_recomputed"] == 6
+    np.testing.assert_array_equal(open_sweep(out)["X"].values, reference["X"].values)
+    again = run_sweep(out=out, resume=True, **KW)  # the block was written afresh
+    assert again.points_computed == 0 and again.chunks_recomputed == []
 
 
 def test_a_plausible_value_written_behind_the_checksum_is_not_trusted(tmp_path, reference):
