@@ -78,3 +78,17 @@ def test_derived_device_has_its_own_name_description_and_provenance():
                             changed=["frequency"], date=day)  # fmt: skip
     assert des.name == "example (designed)"
     assert des.sources["field.frequency"].startswith("designed by magswim design")
+
+
+@pytest.mark.parametrize("name", ["example", "dreyfus2005", "pak2011"])
+def test_every_preset_round_trips_through_its_own_units(name):
+    from magswim.parameters.device import preset_names
+
+    assert name in preset_names()
+    d = load_device(name)
+    back = parse_device(du.device_toml(d, du.file_units(du.source_text(name))))
+    # parse_device rounds every value to 15 significant digits (quantities.to_si)
+    for a, b in zip(d.links, back.links, strict=True):
+        for key in ("length", "c_t", "c_n", "magnetic_moment"):
+            assert getattr(b, key) == pytest.approx(getattr(a, key), rel=1e-14)
+    assert back.joints == d.joints and back.field == d.field

@@ -156,9 +156,10 @@ def _write_outputs(args: argparse.Namespace, device, res, out) -> list:  # noqa:
     if f_op is not None:
         i = int(np.searchsorted(grid, f_op))
         best = (float(grid[i]), float(curve.V_m_per_s[i]))
+    label = "design" if res.robust is None else "design (nominal values)"
     files = write_curve_plot(
         curve, out / "curve.png", units=display_units(device, file_units), best=best,
-        best_label="design", start=start, start_best=(res.frequency_given, res.V_given),
+        best_label=label, start=start, start_best=(res.frequency_given, res.V_given),
         title=f"{designed.name}: speed V(f) at eps = {designed.field.eps:.3g}",
     )  # fmt: skip
     return [toml, *files]
