@@ -21,6 +21,7 @@ nav:
   - Fitting and design: fitting.md
   - Explorer and notebooks: explorer.md
   - Optimal waveforms: waveforms.md
+  - "Output: JSON and CSV": output.md
   - The model: model.md
   - Theory: theory.md
   - Sweeps: sweeps.md

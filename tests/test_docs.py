@@ -324,3 +324,13 @@ def test_dotted_names_in_the_docs_resolve() -> None:
             except (ImportError, AttributeError):
                 missing.append(f"{page.relative_to(ROOT)}: {name}")
     assert set(missing) <= OTHER_OWNERS, "\n".join(sorted(set(missing) - OTHER_OWNERS))
+
+
+def test_every_page_is_in_the_index_and_the_nav() -> None:
+    # each page of docs/ is linked from docs/index.md and listed in mkdocs.yml's nav (the index
+    # once omitted Units, Fitting, Explorer and Waveforms)
+    pages = sorted(p.name for p in (ROOT / "docs").glob("*.md") if p.name != "index.md")
+    index = (ROOT / "docs" / "index.md").read_text(encoding="utf-8")
+    nav = (ROOT / "mkdocs.yml").read_text(encoding="utf-8").split("\nnav:", 1)[1]
+    assert [p for p in pages if f"]({p})" not in index] == []
+    assert [p for p in pages if f": {p}" not in nav] == []

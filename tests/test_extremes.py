@@ -126,11 +126,12 @@ def test_cli_gait_periodic_at_extremes(alpha, eps, omega, capsys):
     assert main([*argv, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "success" and out["method"] == "periodic"
-    assert all(math.isfinite(out[k]) for k in ("X", "V", "X_norm", "V_norm"))
+    assert all(math.isfinite(out[k]) for k in ("X_l", "V_l_per_t_m", "X_norm", "V_norm"))
     ref = periodic_gait(ChainModel.dimensionless(alpha=alpha, beta=0.0, eps=eps, omega=omega))
-    # the CLI divides by l = 1 and multiplies by t_m = 1: the same floats
-    assert out["X"] == pytest.approx(ref.X, rel=1e-14)
-    assert out["V"] == pytest.approx(omega * ref.X / (2 * math.pi), rel=1e-12)
+    # the CLI divides by l = 1 and multiplies by t_m = 1, then prints 10 significant digits
+    # (docs/output.md): agreement to the rounding, <= 5e-10 relative
+    assert out["X_l"] == pytest.approx(ref.X, rel=6e-10)
+    assert out["V_l_per_t_m"] == pytest.approx(omega * ref.X / (2 * math.pi), rel=6e-10)
 
 
 def test_cli_gait_march_at_large_alpha_matches_periodic(capsys):
@@ -143,7 +144,7 @@ def test_cli_gait_march_at_large_alpha_matches_periodic(capsys):
     assert march["status"] == per["status"] == "success"
     # LSODA at rtol 1e-10 from rest; X ~ 5e-5, settled to rtol_X = 1e-8: measured agreement
     # ~1e-6 (the integrator's error on a drift 1e-3 of the in-cycle excursion); allow 1e-5
-    assert march["X"] == pytest.approx(per["X"], rel=1e-5)
+    assert march["X_l"] == pytest.approx(per["X_l"], rel=1e-5)
 
 
 # ------------------------------------------------------------------ theory at the extremes

@@ -35,13 +35,15 @@ def test_gait_json_keys_and_values(capsys):
     )
     assert code == 0
     res = json.loads(out)
-    for key in ("X", "V", "X_norm", "V_norm", "alpha", "beta", "eps", "omega", "method"):
+    for key in ("X_l", "V_l_per_t_m", "X_norm", "V_norm", "alpha", "beta", "eps", "omega"):
         assert key in res
-    # a second route: the library call on the same dimensionless model
+    # a second route: the library call on the same dimensionless model; the JSON holds 10
+    # significant digits (docs/output.md), so agreement is to the rounding, <= 5e-10 relative
     ref = march_gait(ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.3, omega=2.0))
-    assert res["X"] == pytest.approx(ref.X, rel=1e-12)
-    assert res["V"] == pytest.approx(2.0 * ref.X / (2 * np.pi), rel=1e-12)
-    assert res["X_norm"] == pytest.approx(res["X"] / 0.09, rel=1e-14)
+    assert res["X_l"] == pytest.approx(ref.X, rel=6e-10)
+    assert res["V_l_per_t_m"] == pytest.approx(2.0 * ref.X / (2 * np.pi), rel=6e-10)
+    assert res["X_norm"] == pytest.approx(res["X_l"] / 0.09, rel=1.2e-9)
+    assert res["eps"] == 0.3 and res["omega"] == 2.0  # the inputs as given
 
 
 def test_gait_physical_flags_match_dimensionless(capsys):
@@ -86,12 +88,13 @@ def test_gait_physical_flags_match_dimensionless(capsys):
     # X in units of l and V in units of l/t_m agree between the two unit systems; the
     # integrations differ only in time scaling, so agreement is to the settling tolerance 1e-8
     # (here l = 1 m and t_m = 4/3 s: X_m = X l, V_m_per_s = V l/t_m)
-    assert p["X_m"] == pytest.approx(d["X"], rel=1e-7)
-    assert p["V_m_per_s"] == pytest.approx(d["V"] * 3 / 4, rel=1e-7)
+    assert p["X_m"] == pytest.approx(d["X_l"], rel=1e-7)
+    assert p["V_m_per_s"] == pytest.approx(d["V_l_per_t_m"] * 3 / 4, rel=1e-7)
     assert p["X_norm"] == pytest.approx(d["X_norm"], rel=1e-7)
-    # a physical run's keys carry their units; a dimensionless run has none
+    # a physical run's keys carry their SI units; a dimensionless run's the paper's units
     assert {"X_m", "V_m_per_s", "V_body_lengths_per_s", "frequency_Hz", "t_m_s"} <= set(p)
     assert not {"X_m", "V_m_per_s", "t_m_s", "X_physical", "units"} & set(d)
+    assert {"X_l", "V_l_per_t_m"} <= set(d)
 
 
 def test_simulate_writes_csv_and_png(tmp_path, capsys):
@@ -105,7 +108,11 @@ def test_simulate_writes_csv_and_png(tmp_path, capsys):
     assert data.shape == (51, 5)
     assert stem.with_suffix(".png").stat().st_size > 10_000
     assert stem.with_suffix(".pdf").exists()
-    np.testing.assert_allclose(data[-1, 1:], summary["final_state"], rtol=1e-10)
+    # the CSV has 12 digits, the JSON 10 (docs/output.md): agreement to 1e-9 relative
+    final = summary["final_state"]
+    assert list(final) == ["x_l", "y_l", "theta_rad", "phi_rad"]
+    np.testing.assert_allclose(data[-1, 1:], list(final.values()), rtol=1e-9, atol=1e-12)
+    assert summary["t_end_t_m"] == 5.0
 
 
 @pytest.mark.parametrize(

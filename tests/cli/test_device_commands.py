@@ -66,10 +66,11 @@ def test_fit_json_and_outputs(tmp_path, capsys):
     js = json.loads(out)
     p = js["parameters"]["joint1.stiffness"]
     # generated from the example device's own stiffness 1.875e-17 N m with 2 % noise
-    assert p["unit"] == "N m" and p["ci95"][0] < 1.875e-17 < p["ci95"][1]
+    assert p["unit"] == "N m" and p["ci95_N_m"][0] < 1.875e-17 < p["ci95_N_m"][1]
     assert js["dof"] == 5 and js["n_points"] == 6 and js["identifiable"] is True
     fitted = load_device(tmp_path / "fit" / "fitted.toml")
-    assert fitted.joints[0].stiffness == pytest.approx(p["value"])
+    # the JSON holds 10 significant digits (docs/output.md): rounding <= 5e-10 relative
+    assert fitted.joints[0].stiffness == pytest.approx(p["value_N_m"], rel=6e-10)
     assert (tmp_path / "fit" / "fit.png").exists()
 
 
@@ -90,7 +91,7 @@ def test_design_json(capsys):
     # varying only the frequency: the optimum is the device's own best frequency (gain 1)
     assert js["gain"] == pytest.approx(1.0, abs=1e-6)
     assert js["parameters"]["frequency"]["unit"] == "Hz"
-    assert js["V_m_per_s"] == pytest.approx(js["V_m_per_s_given"], rel=1e-6)
+    assert js["V_m_per_s"] == pytest.approx(js["V_given_m_per_s"], rel=1e-6)
 
 
 BAD = [

@@ -108,7 +108,7 @@ CASES = [
             "{tmp}/s.nc",
         ],
         0,
-        "X_norm_max",
+        "max_X_norm",
     ),  # fmt: skip
     # 6. library-level, through the CLI
     (["gait", "--alpha", "10" + "0" * 400], 2, "alpha"),
@@ -169,12 +169,12 @@ def test_simulate_creates_only_the_last_directory(tmp_path):
                           "--out", str(tmp_path / "new" / "x")])  # fmt: skip
     assert rc == 0, err
     header = (tmp_path / "new" / "x.csv").read_text().splitlines()[0]
-    assert header == "t [s],x [m],y [m],theta [rad],phi [rad]"
+    assert header == "t_s,x_m,y_m,theta_rad,phi_rad"
     rc, _, err, _ = _run(["simulate", "--alpha", "1", "--no-plot", "--t-end", "1", "--points",
                           "5", "--out", str(tmp_path / "d")])  # fmt: skip
     assert rc == 0, err
     header = (tmp_path / "d.csv").read_text().splitlines()[0]
-    assert header == "t [t_m],x [l],y [l],theta [rad],phi [rad]"
+    assert header == "t_t_m,x_l,y_l,theta_rad,phi_rad"
 
 
 # ------------------------------------------------------------------------ randomised

@@ -27,7 +27,7 @@ def test_sweep_json_and_file(tmp_path, capsys):
     assert main(argv) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["points"] == 12 and summary["points_computed"] == 12
-    assert summary["status"] == {"success": 12}
+    assert summary["points_by_status"] == {"success": 12}
     ds = open_sweep(out)
     assert ds.sizes["omega"] == 6 and ds.sizes["alpha"] == 2
     # resuming a complete sweep computes nothing

@@ -30,11 +30,13 @@ def test_theory_json_keys_and_values(capsys):
     ):
         assert key in out
     assert out["stable"] is True
-    # the CLI must print the library's values (same code path: equal to JSON round-trip)
-    assert out["omega_v"] == pytest.approx(np.sqrt(5), rel=1e-15)
-    assert out["omega_x"] == pytest.approx(theory.omega_x(alpha=5.0, beta=0.0), rel=1e-15)
-    assert out["V_norm"] == pytest.approx(theory.V_norm(omega=2.0, alpha=5.0, beta=0.0), rel=1e-15)
-    assert out["X_max_norm"] == pytest.approx(theory.X_max_norm(alpha=5.0, beta=0.0), rel=1e-15)
+    # the CLI must print the library's values, to 12 significant digits (closed forms,
+    # docs/output.md): agreement to the rounding, <= 5e-12 relative
+    assert out["omega_v"] == pytest.approx(np.sqrt(5), rel=6e-12)
+    assert out["omega_x"] == pytest.approx(theory.omega_x(alpha=5.0, beta=0.0), rel=6e-12)
+    assert out["V_norm"] == pytest.approx(theory.V_norm(omega=2.0, alpha=5.0, beta=0.0), rel=6e-12)
+    assert out["X_max_norm"] == pytest.approx(theory.X_max_norm(alpha=5.0, beta=0.0), rel=6e-12)
+    assert "units" not in out  # the units are in the names (docs/output.md)
     lam = sorted(e["real"] for e in out["eigenvalues"])
     # A = [[3, 5.5], [-8, -13]] at alpha = 5: eigenvalues -5 +- sqrt(20)
     assert lam == pytest.approx([-5 - np.sqrt(20), -5 + np.sqrt(20)], rel=1e-12)

@@ -26,17 +26,21 @@ def test_gait_of_the_example_device(capsys):
     js = json.loads(out)
     ref = periodic_gait(device_model(load_device("example"), 14.6))
     assert code == 0 and js["status"] == "success"
-    # the same solve through the CLI: equal to rounding
-    assert js["V_m_per_s"] == pytest.approx(ref.V, rel=1e-12)
-    assert js["X_m"] == pytest.approx(ref.X, rel=1e-12)
-    # by hand: L = 20 um, t_m = 0.04 s, t_k = 1/150 s, alpha 6, beta 0.2, eps 0.8
-    assert js["V_body_lengths_per_s"] == pytest.approx(ref.V / 20e-6, rel=1e-12)
-    assert (js["t_m_s"], js["t_k_s"]) == pytest.approx((0.04, 1 / 150), rel=1e-12)
-    assert (js["alpha"], js["beta"], js["eps"]) == pytest.approx((6.0, 0.2, 0.8), rel=1e-12)
-    assert js["frequency_Hz"] == pytest.approx(14.6)
-    assert js["omega"] == pytest.approx(2 * 3.141592653589793 * 14.6 * 0.04, rel=1e-12)
+    # the same solve through the CLI, printed to 10 significant digits (docs/output.md):
+    # equal to the rounding, <= 5e-10 relative
+    assert js["V_m_per_s"] == pytest.approx(ref.V, rel=6e-10)
+    assert js["X_m"] == pytest.approx(ref.X, rel=6e-10)
+    # by hand: L = 20 um, t_m = 0.04 s, t_k = 1/150 s, alpha 6, beta 0.2, eps 0.8 (exact
+    # decimals: printed without floating-point noise)
+    assert js["V_body_lengths_per_s"] == pytest.approx(ref.V / 20e-6, rel=6e-10)
+    assert js["t_m_s"] == 0.04 and js["t_k_s"] == pytest.approx(1 / 150, rel=6e-10)
+    assert (js["alpha"], js["beta"], js["eps"]) == (6.0, 0.2, 0.8)
+    assert js["frequency_Hz"] == 14.6
+    assert js["omega"] == pytest.approx(2 * 3.141592653589793 * 14.6 * 0.04, rel=6e-10)
     code, text, _ = run(["gait", "--device", "example", "--frequency", "14.6Hz"], capsys)
-    assert "um per cycle" in text and "um/s" in text and "body lengths/s" in text and "Hz" in text
+    # text in the device's units: um (the micro sign), um/s, Hz
+    assert "\u00b5m per cycle" in text and "\u00b5m/s" in text and "body lengths/s" in text
+    assert "Hz" in text
 
 
 def test_unit_strings_equal_si_numbers(capsys):
@@ -50,7 +54,7 @@ def test_unit_strings_equal_si_numbers(capsys):
     b = json.loads(run(["gait", *units], capsys)[1])
     c = json.loads(run(["gait", "--device", "example", "--frequency", "14.6", "--json"], capsys)[1])
     for key in ("X_m", "V_m_per_s", "t_m_s", "alpha", "beta", "omega"):
-        assert a[key] == pytest.approx(b[key], rel=1e-12) == c[key]
+        assert a[key] == b[key] == c[key]  # the same SI values, rounded the same way
 
 
 def test_physical_defaults_are_the_example_micro_swimmer(capsys):
@@ -66,14 +70,14 @@ def test_three_link_device_on_the_command_line(tmp_path, capsys):
     code, out, _ = run(["gait", "--device", str(f), "--frequency", "5", "--json"], capsys)
     js = json.loads(out)
     ref = periodic_gait(device_model(load_device(f), 5.0))
-    assert code == 0 and js["V_m_per_s"] == pytest.approx(ref.V, rel=1e-12)
+    assert code == 0 and js["V_m_per_s"] == pytest.approx(ref.V, rel=6e-10)  # 10 digits
     assert js["alpha"] is None and js["beta"] is None and len(js["t_k_s"]) == 2
     code, _, err = run(["simulate", "--device", str(f), "--frequency", "5", "--periods", "1",
                         "--no-plot", "--points", "5", "--out", str(tmp_path / "s")],
                        capsys)  # fmt: skip
     assert code == 0, err
     header = (tmp_path / "s.csv").read_text().splitlines()[0]
-    assert header == "t [s],x [m],y [m],theta [rad],phi1 [rad],phi2 [rad]"
+    assert header == "t_s,x_m,y_m,theta_rad,phi1_rad,phi2_rad"  # the JSON's names
 
 
 def test_theory_and_sweep_of_a_device(tmp_path, capsys):

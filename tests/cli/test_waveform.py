@@ -26,17 +26,17 @@ def test_json_matches_the_library(capsys):
                          "--harmonics", "2", "--json")  # fmt: skip
     assert code == 0, err
     res = json.loads(out)
-    for key in ("omega", "V_norm", "V_norm_sinusoid", "gain", "b_y_cos", "b_y_sin", "constraint",
-                "max_abs_b_y"):  # fmt: skip
+    for key in ("omega", "V_norm", "gain", "b_y_cos_over_b_x", "b_y_sin_over_b_x", "constraint",
+                "max_abs_b_y_over_b_x", "sinusoid"):  # fmt: skip
         assert key in res
-    assert "b_x_cos" not in res
+    assert "b_x_cos_over_b_x" not in res and "frequency_Hz" not in res
     lib = optimal_waveform(alpha=5.0, beta=0.0, eps_max=0.3, harmonics=2)
-    # the same deterministic computation
-    assert res["V_norm"] == pytest.approx(lib.V_norm, rel=1e-12)
-    assert res["gain"] == pytest.approx(res["V_norm"] / res["V_norm_sinusoid"], rel=1e-12)
-    assert len(res["b_y_sin"]) == 2 and res["constraint"] == "peak"
-    assert res["max_abs_b_y"] <= 0.3 * (1 + 1e-12)
-    assert res["units"]["V_norm"] == "eps_max^2 l/t_m"
+    # the same deterministic computation, printed to 10 significant digits (rounding <= 5e-10)
+    assert res["V_norm"] == pytest.approx(lib.V_norm, rel=6e-10)
+    assert res["gain"] == pytest.approx(res["V_norm"] / res["sinusoid"]["V_norm"], rel=2e-9)
+    assert len(res["b_y_sin_over_b_x"]) == 2 and res["constraint"] == "peak"
+    assert res["max_abs_b_y_over_b_x"] <= 0.3 * (1 + 1e-9)
+    assert res["eps_max"] == 0.3  # the input, echoed exactly
 
 
 def test_text_output_has_units_and_files(tmp_path, capsys):
@@ -61,9 +61,10 @@ def test_device_with_physical_limits(capsys):
     assert code == 0, err
     res = json.loads(out)
     # the example device has b_x = 5 mT: a 3 mT peak limit is eps_max = 0.6
-    assert res["eps_max"] == pytest.approx(0.6, rel=1e-12)
-    assert res["frequency"] <= 40.0 * (1 + 1e-9)
-    assert res["units"]["V"] == "m/s" and res["V"] > 0
+    assert res["eps_max"] == 0.6  # 3 mT / 5 mT, printed without rounding noise
+    assert res["b_y_limit_T"] == 0.003 and res["b_x_T"] == 0.005
+    assert res["frequency_Hz"] <= 40.0 * (1 + 1e-9)
+    assert res["V_m_per_s"] > 0 and res["sinusoid"]["V_m_per_s"] > 0
 
 
 @pytest.mark.parametrize(

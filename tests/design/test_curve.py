@@ -9,7 +9,7 @@ import pytest
 
 from device_texts import THREE_LINK as THREE
 from magswim import periodic_gait
-from magswim.design.curve import device_curve
+from magswim.design.curve import CSV_COLUMNS, device_curve
 from magswim.model.device import device_model
 from magswim.parameters.device import load_device, parse_device
 
@@ -41,9 +41,11 @@ def test_three_link_curve_and_csv(tmp_path):
     g = periodic_gait(device_model(d, 10.0))
     assert c.V_m_per_s[1] == pytest.approx(g.V, rel=1e-12)
     rows = list(csv.DictReader(c.write_csv(tmp_path / "c.csv").open()))
-    assert float(rows[1]["V_um_per_s"]) == pytest.approx(g.V * 1e6, rel=1e-12)
-    assert rows[1]["status"] == "success"
-    assert float(rows[1]["V_body_lengths_per_s"]) == pytest.approx(g.V / 12e-6, rel=1e-12)
+    assert tuple(rows[0]) == CSV_COLUMNS  # the names of `magswim curve --json`
+    # the CSV holds 10 significant digits: relative rounding <= 5e-10
+    assert float(rows[1]["V_m_per_s"]) == pytest.approx(g.V, rel=6e-10)
+    assert rows[1]["status"] == "success" and rows[1]["frequency_Hz"] == "10.0"
+    assert float(rows[1]["V_body_lengths_per_s"]) == pytest.approx(g.V / 12e-6, rel=6e-10)
 
 
 def test_bad_frequencies():

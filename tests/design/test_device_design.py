@@ -41,7 +41,10 @@ def test_design_matches_an_independent_grid_optimum():
     assert res.gain >= 1.0 and res.V_given > 0
     js = res.as_json()
     assert js["parameters"]["frequency"]["unit"] == "Hz"
+    assert js["parameters"]["frequency"]["value_Hz"] == res.values["frequency"]
     assert js["parameters"]["joint1.stiffness"]["unit"] == "N m"
+    k = js["parameters"]["joint1.stiffness"]
+    assert k["dV_dp_m_per_s_per_N_m"] == res.gradient["joint1.stiffness"]
 
 
 def test_negative_stiffness_is_realised_by_the_fig4_spring():

@@ -24,6 +24,16 @@ from magswim.model.device import device_model
 from magswim.parameters.device import Device
 from magswim.solvers.periodic import periodic_orbit
 
+#: Columns of :meth:`SpeedCurve.write_csv` (SI units in the names, as in the JSON).
+CSV_COLUMNS = (
+    "frequency_Hz",
+    "X_m",
+    "V_m_per_s",
+    "V_body_lengths_per_s",
+    "V_leading_order_m_per_s",
+    "status",
+)
+
 
 @dataclass(frozen=True)
 class SpeedCurve:
@@ -72,32 +82,28 @@ class SpeedCurve:
         return self.V_m_per_s / self.device.total_length
 
     def write_csv(self, path: str | Path) -> Path:
-        """CSV with units in the column names (``frequency_Hz``, ``V_um_per_s``, ...)."""
+        """CSV with the SI unit in each column name, the names of ``magswim curve --json``
+        (``frequency_Hz, X_m, V_m_per_s, V_body_lengths_per_s, V_leading_order_m_per_s,
+        status``; docs/output.md). Solved values to 10 significant digits, the frequencies as
+        given; empty cells where there is no stable gait."""
         path = Path(path)
         lead = self.V_leading_m_per_s
+
+        def num(v: float, ok: bool = True) -> str:
+            return f"{float(v):.10g}" if ok and np.isfinite(v) else ""
+
         with path.open("w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
-            w.writerow(
-                [
-                    "frequency_Hz",
-                    "X_um_per_cycle",
-                    "V_um_per_s",
-                    "V_body_lengths_per_s",
-                    "V_leading_order_um_per_s",
-                    "status",
-                ]
-            )
+            w.writerow(CSV_COLUMNS)
             for i, f in enumerate(self.frequency_Hz):
                 ok = self.status[i].ok
                 w.writerow(
                     [
                         repr(float(f)),
-                        repr(float(self.X_m[i] * 1e6)) if ok else "",
-                        repr(float(self.V_m_per_s[i] * 1e6)) if ok else "",
-                        repr(float(self.V_body_lengths_per_s[i])) if ok else "",
-                        ""
-                        if lead is None or not np.isfinite(lead[i])
-                        else repr(float(lead[i] * 1e6)),
+                        num(self.X_m[i], ok),
+                        num(self.V_m_per_s[i], ok),
+                        num(self.V_body_lengths_per_s[i], ok),
+                        "" if lead is None else num(lead[i]),
                         self.status[i].label,
                     ]
                 )

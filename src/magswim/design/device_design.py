@@ -35,6 +35,7 @@ from magswim.design.curve import device_curve
 from magswim.errors import NumericalError, ParameterError
 from magswim.model.spring_mechanism import PreloadedSpring
 from magswim.parameters.device import Device, parameter_unit
+from magswim.parameters.quantities import key_suffix
 
 _SIGNED = {"magnetic_moment", "stiffness"}
 #: Default bounds: a factor of this either way of the device's value.
@@ -84,31 +85,38 @@ class DesignResult:
         return 1.0 - self.V / self.V_nominal_optimum
 
     def as_json(self) -> dict:
+        """The result as the CLI's JSON object: SI values with the unit in the key
+        (``value_N_m``, ``V_m_per_s``; docs/output.md)."""
+        params = {}
+        for k, v in self.values.items():
+            u = key_suffix(self.units[k])
+            params[k] = {
+                f"value_{u}": v,
+                f"dV_dp_m_per_s_per_{u}": self.gradient[k],
+                "unit": self.units[k],
+            }
         out = {
-            "parameters": {
-                k: {"value": v, "unit": self.units[k]} for k, v in self.values.items()
-            },
+            "device": self.device.name,
+            "parameters": params,
             "V_m_per_s": self.V,
             "V_body_lengths_per_s": self.V_body_lengths_per_s,
-            "V_m_per_s_given": self.V_given,
-            "frequency_Hz_given": self.frequency_given,
+            "V_given_m_per_s": self.V_given,
+            "frequency_given_Hz": self.frequency_given,
             "gain": self.gain,
-            "dV_dp": {k: {"value": v, "unit": f"(m/s)/({self.units[k]})"}
-                      for k, v in self.gradient.items()},
             "evaluations": self.evaluations,
-        }  # fmt: skip
+        }
         if self.frequency_range is not None:
             out["frequency_range_Hz"] = list(self.frequency_range)
         if self.spring is not None:
             out["spring_mechanism"] = {
-                "k_tilde": {"value": self.spring.k_tilde, "unit": "N/m"},
-                "l0": {"value": self.spring.l0, "unit": "m"},
-                "b": {"value": self.spring.b, "unit": "m"},
+                "k_tilde_N_per_m": self.spring.k_tilde,
+                "l0_m": self.spring.l0,
+                "b_m": self.spring.b,
             }
         if self.robust is not None:
             out["robust"] = self.robust
-            out["V_m_per_s_nominal_optimum"] = self.V_nominal_optimum
-            out["V_m_per_s_nominal_optimum_under_tolerances"] = self.V_nominal_optimum_robust
+            out["V_nominal_optimum_m_per_s"] = self.V_nominal_optimum
+            out["V_nominal_optimum_under_tolerances_m_per_s"] = self.V_nominal_optimum_robust
             out["robustness_cost"] = self.robustness_cost
         return out
 

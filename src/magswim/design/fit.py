@@ -38,6 +38,7 @@ from magswim._numerics import jacobian
 from magswim.design.curve import device_curve
 from magswim.errors import NumericalError, ParameterError
 from magswim.parameters.device import Device, parameter_unit
+from magswim.parameters.quantities import key_suffix
 
 #: Relative singular value below which a direction of the parameters is not determined.
 IDENTIFIABILITY_RTOL = 1e-6
@@ -183,18 +184,21 @@ class FitResult:
         return self.chi2 / self.dof if self.dof > 0 else math.nan
 
     def as_json(self) -> dict:
-        """The result as the CLI's JSON object (SI values)."""
+        """The result as the CLI's JSON object: each parameter's value, standard error and 95 %
+        interval in SI units, the unit in the key (``value_N_m``; docs/output.md)."""
+        params = {}
+        for p in self.parameters.values():
+            u = key_suffix(p.unit)
+            params[p.path] = {
+                f"value_{u}": p.value,
+                f"stderr_{u}": p.stderr,
+                f"ci95_{u}": list(p.ci95),
+                "ci_method": p.ci_method,
+                "unit": p.unit,
+            }
         return {
-            "parameters": {
-                p.path: {
-                    "value": p.value,
-                    "unit": p.unit,
-                    "stderr": p.stderr,
-                    "ci95": list(p.ci95),
-                    "ci_method": p.ci_method,
-                }
-                for p in self.parameters.values()
-            },
+            "device": self.device.name,
+            "parameters": params,
             "chi2": self.chi2,
             "dof": self.dof,
             "reduced_chi2": self.reduced_chi2,

@@ -41,6 +41,32 @@ SI_UNITS: dict[str, str] = {
 }
 
 
+#: Key suffix of each SI unit in the JSON and CSV output (docs/output.md); a dimensionless
+#: parameter (a ratio such as ``drag_ratio = c_n/c_t``) takes ``ratio``.
+KEY_SUFFIXES: dict[str, str] = {
+    "m": "m",
+    "s": "s",
+    "Hz": "Hz",
+    "rad/s": "rad_per_s",
+    "Pa s": "Pa_s",
+    "A m^2": "A_m2",
+    "T": "T",
+    "N m": "N_m",
+    "N/m": "N_per_m",
+    "m/s": "m_per_s",
+    "": "ratio",
+}
+
+
+def key_suffix(unit: str) -> str:
+    """The suffix naming ``unit`` (an SI unit of :data:`SI_UNITS`) in an output key:
+    ``"N m" -> "N_m"``, ``"A m^2" -> "A_m2"``, ``"m/s" -> "m_per_s"``, ``"" -> "ratio"``."""
+    try:
+        return KEY_SUFFIXES[unit]
+    except KeyError:
+        raise ParameterError("unit", unit, f"one of {', '.join(map(repr, KEY_SUFFIXES))}") from None
+
+
 @functools.cache
 def registry() -> pint.UnitRegistry:
     """The package's single :class:`pint.UnitRegistry` (created on first use)."""

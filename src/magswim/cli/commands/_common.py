@@ -10,13 +10,13 @@ take ``--frequency`` [Hz] (or ``--omega`` [rad/s]).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 
+from magswim.cli.commands._output import exact
+from magswim.cli.commands._output import print_document as print_json  # noqa: F401
 from magswim.errors import ParameterError
 from magswim.model.chain import ChainModel
 from magswim.parameters import units
@@ -189,20 +189,26 @@ class Problem:
     t_m_value: float = 1.0  # the time unit t_m [s] (1 in dimensionless mode)
     t_k_values: tuple[float, ...] = ()
     name: str = ""
+    #: The dimensionless inputs given on the command line (echoed exactly in the JSON).
+    given: frozenset[str] = frozenset()
+    #: The field frequency [Hz] of a physical run as given (flag, device file or default).
+    frequency_Hz: float | None = None
 
     @property
     def t_m(self) -> float:
         return self.groups.t_m if self.groups is not None else self.t_m_value
 
     def inputs(self) -> dict[str, float | None]:
-        """The dimensionless inputs ``alpha, beta, eps, omega`` (omega in 1/t_m)."""
+        """The dimensionless inputs ``alpha, beta, eps, omega`` (omega in 1/t_m); those given on
+        the command line as :class:`~magswim.cli.commands._output.Exact` (echoed as given)."""
         g = self.groups
-        return dict(
+        out = dict(
             alpha=None if g is None else g.alpha,
             beta=None if g is None else g.beta,
             eps=self.field.eps,
             omega=self.field.omega * self.t_m,
         )
+        return {k: exact(v) if k in self.given else v for k, v in out.items()}
 
     @property
     def scales(self) -> units.ReferenceScales:
@@ -217,7 +223,9 @@ class Problem:
         t_k = list(sc.t_k)
         return {
             **units.si_gait(X, V, sc, dimensionless=False),
-            "frequency_Hz": self.field.omega / (2 * math.pi),
+            "frequency_Hz": exact(self.frequency_Hz, converted=True)
+            if self.frequency_Hz is not None
+            else self.field.omega / (2 * math.pi),
             "t_m_s": sc.t_m,
             "t_k_s": t_k[0] if len(t_k) == 1 else t_k,
             "body_length_m": sc.body_length,
@@ -266,7 +274,11 @@ def _device_problem(args: argparse.Namespace, device, name: str) -> Problem:  # 
         t_m = groups.t_m
     if groups is not None:
         check_groups(groups, field.eps, physical=True)
-    return Problem(model, swimmer, field, groups, "physical", length, t_m, t_k, name)
+    given = frozenset({"eps"} if args.eps is not None else ())
+    f_given = f if args.omega is None else None
+    return Problem(
+        model, swimmer, field, groups, "physical", length, t_m, t_k, name, given, f_given
+    )
 
 
 def problem_from_args(args: argparse.Namespace) -> Problem:
@@ -311,7 +323,12 @@ def problem_from_args(args: argparse.Namespace) -> Problem:
         field = OscillatingField(1.0, eps, omega)
         groups = dimensionless_groups(swimmer, field.b_x, field.omega, eps)
         check_groups(groups, eps, physical=False)
-        return Problem(ChainModel(swimmer, field), swimmer, field, groups, "dimensionless", 1.0)
+        given = frozenset(
+            k for k in ("alpha", "beta", "eps", "omega") if getattr(args, k) is not None
+        )
+        return Problem(
+            ChainModel(swimmer, field), swimmer, field, groups, "dimensionless", 1.0, given=given
+        )
     from magswim.parameters.device import load_device
 
     base = load_device(DEFAULT_DEVICE)
@@ -345,7 +362,8 @@ def problem_from_args(args: argparse.Namespace) -> Problem:
     check_groups(groups, eps, physical=True)
     return Problem(
         ChainModel(swimmer, field), swimmer, field, groups, "physical", vals["length"],
-        groups.t_m, (groups.t_k,),
+        groups.t_m, (groups.t_k,), given=frozenset({"eps"} if args.eps is not None else ()),
+        frequency_Hz=f if args.omega is None else None,
     )  # fmt: skip
 
 
@@ -396,29 +414,3 @@ def check_groups(groups: DimensionlessGroups, eps: float, *, physical: bool) -> 
             f"{zero}{lo:g} <= |{name}| <= {hi:g} (the range magswim computes in; see "
             "docs/reliability.md)",
         )
-
-
-def json_safe(obj: object) -> object:
-    """``obj`` with NumPy values converted and every non-finite number replaced by ``None``
-    (JSON has no NaN or infinity; ``null`` means "not available", e.g. ``X_norm`` at eps = 0)."""
-    if isinstance(obj, dict):
-        return {str(k): json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [json_safe(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return json_safe(obj.tolist())
-    if isinstance(obj, np.generic):
-        return json_safe(obj.item())
-    if isinstance(obj, complex):
-        return {"real": json_safe(obj.real), "imag": json_safe(obj.imag)}
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if obj is None or isinstance(obj, bool | int | str):
-        return obj
-    return str(obj)
-
-
-def print_json(obj: dict) -> None:
-    """Print ``obj`` as one valid JSON object (NumPy values converted, no NaN/Infinity)."""
-    json.dump(json_safe(obj), sys.stdout, allow_nan=False)
-    sys.stdout.write("\n")

@@ -125,14 +125,14 @@ def run(args: argparse.Namespace) -> int:
         "file": str(movie.path),
         "frames": movie.frames,
         "fps": movie.fps,
-        "movie_seconds": movie.duration,
+        "movie_duration_s": movie.duration,
         "width_px": movie.size[0],
         "height_px": movie.size[1],
-        "render_seconds": render,
+        "render_time_s": round(render, 3),
         **prob.inputs(),
     }
     if args.json:
-        print_json(summary)
+        print_json(NAME, summary)
     else:
         print(
             f"wrote {movie.path}: {movie.frames} frames at {movie.fps} fps = "

@@ -6,14 +6,16 @@ import argparse
 
 from magswim.cli.commands._common import print_json
 from magswim.cli.commands._device import add_device_argument, device_from_args, frequency_range
+from magswim.cli.commands._output import SOLVED_DIGITS, exact, length_unit, quantity
 
 NAME = "curve"
-HELP = "speed against frequency of a device (exact, um/s), CSV and plot"
+HELP = "speed against frequency of a device (exact), CSV and plot"
 DESCRIPTION = """\
 Solve the exact periodic gait of a device at each frequency (one batched solve for a two-link
-device) and report V in um/s and body lengths per second, the leading order (eq. 8) beside it,
-and the best frequency. Frequencies where the gait is unstable or does not exist are reported
-with their status (and shaded in the plot).
+device) and report V (in the device's length unit per second, um/s for a micro-swimmer) and in
+body lengths per second, the leading order (eq. 8) beside it, and the best frequency. The JSON
+and the CSV name each column with its SI unit (docs/output.md). Frequencies where the gait is
+unstable or does not exist are reported with their status (and shaded in the plot).
 
 --frequency takes a list f1,f2,... or a range start:stop:num[:lin|log]; values may carry units
 (1Hz:100Hz:200:log, 0.5kHz); a bare number is in Hz.
@@ -44,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
 
     device = device_from_args(args)
     f = frequency_range(args.frequency)
+    given = ":" not in args.frequency  # a list: its values are the user's; a range is computed
     out = None if args.out is None else check.output_path("--out", args.out, directory=True)
     curve = device_curve(device, f)
     best = curve.best
@@ -59,18 +62,27 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         ok = curve.ok
         print_json(
+            NAME,
             {
                 "device": device.name,
-                "frequency_Hz": curve.frequency_Hz.tolist(),
+                "frequency_Hz": [exact(v, converted=True) for v in f] if given else f,
+                "X_m": [float(v) if k else None for v, k in zip(curve.X_m, ok, strict=True)],
                 "V_m_per_s": [
                     float(v) if k else None for v, k in zip(curve.V_m_per_s, ok, strict=True)
                 ],
-                "X_m": [float(v) if k else None for v, k in zip(curve.X_m, ok, strict=True)],
+                "V_body_lengths_per_s": [
+                    float(v) if k else None
+                    for v, k in zip(curve.V_body_lengths_per_s, ok, strict=True)
+                ],
+                "V_leading_order_m_per_s": None
+                if curve.V_leading_m_per_s is None
+                else curve.V_leading_m_per_s,
                 "status": [s.label for s in curve.status],
                 "best_frequency_Hz": None if best is None else best[0],
                 "best_V_m_per_s": None if best is None else best[1],
                 "files": [str(p) for p in files],
-            }
+            },
+            digits=SOLVED_DIGITS,
         )
         return 0
     n_bad = int((~curve.ok).sum())
@@ -78,10 +90,11 @@ def run(args: argparse.Namespace) -> int:
     if best is None:
         print("no stable swimming gait at any frequency")
     else:
+        lu = length_unit(device.links[0].length)
         print(
-            f"best on the grid: f = {best[0]:.4g} Hz, V = {best[1] * 1e6:.4g} um/s "
+            f"best on the grid: f = {best[0]:.4g} Hz, V = {quantity(best[1], lu)}/s "
             f"({best[1] / device.total_length:.3g} body lengths/s, "
-            f"X = {best[1] / best[0] * 1e6:.4g} um per cycle)"
+            f"X = {quantity(best[1] / best[0], lu)} per cycle)"
         )
     if n_bad:
         print(f"{n_bad} frequencies without a stable gait (status in the CSV/JSON)")

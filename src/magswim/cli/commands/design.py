@@ -13,6 +13,7 @@ from magswim.cli.commands._device import (
     parameter_list,
     tolerances_from,
 )
+from magswim.cli.commands._output import SOLVED_DIGITS, length_unit, quantity
 
 NAME = "design"
 HELP = "optimise a device for speed (exact model, bounds, frequency, robust to tolerances)"
@@ -85,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     if out is not None:
         files = _write_outputs(args, device, res, out)
     if args.json:
-        print_json(res.as_json() | {"files": [str(p) for p in files]})
+        print_json(NAME, res.as_json() | {"files": [str(p) for p in files]}, digits=SOLVED_DIGITS)
         return 0
     print(f"optimum of {', '.join(vary)} ({res.evaluations} exact solves):")
     for k, v in res.values.items():
@@ -93,22 +94,27 @@ def run(args: argparse.Namespace) -> int:
             f"  {k} = {v:.6g} {res.units[k]}   "
             f"(dV/dp = {res.gradient[k]:.3g} (m/s)/({res.units[k]}))"
         )
+    lu = length_unit(device.links[0].length)
+
+    def speed(v: float) -> str:
+        return f"{quantity(v, lu)}/s"
+
     print(
-        f"V = {res.V * 1e6:.4g} um/s = {res.V_body_lengths_per_s:.3g} body lengths/s; "
-        f"the device as given: {res.V_given * 1e6:.4g} um/s at its best frequency "
+        f"V = {speed(res.V)} = {res.V_body_lengths_per_s:.3g} body lengths/s; "
+        f"the device as given: {speed(res.V_given)} at its best frequency "
         f"{res.frequency_given:.4g} Hz; gain {res.gain:.3f}x"
     )
     if res.spring is not None:
         s = res.spring
         print(
             f"negative stiffness realised by the Fig. 4 pre-loaded spring: k_tilde = "
-            f"{s.k_tilde:.4g} N/m, l0 = {s.l0 * 1e6:.4g} um, b = {s.b * 1e6:.4g} um"
+            f"{s.k_tilde:.4g} N/m, l0 = {quantity(s.l0, lu)}, b = {quantity(s.b, lu)}"
         )
     if res.robust is not None:
         print(
-            f"robust ({res.robust} case over the tolerances): {res.V * 1e6:.4g} um/s guaranteed; "
-            f"the nominal optimum reaches {res.V_nominal_optimum * 1e6:.4g} um/s but only "
-            f"{res.V_nominal_optimum_robust * 1e6:.4g} um/s in its {res.robust} case "
+            f"robust ({res.robust} case over the tolerances): {speed(res.V)} guaranteed; "
+            f"the nominal optimum reaches {speed(res.V_nominal_optimum)} but only "
+            f"{speed(res.V_nominal_optimum_robust)} in its {res.robust} case "
             f"(robustness costs {100 * res.robustness_cost:.2f} % of the nominal speed)"
         )
     for p in files:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from magswim.cli.commands._common import print_json
+from magswim.cli.commands._output import length_unit, quantity
 
 NAME = "devices"
 HELP = "list the preset devices (use them with --device NAME)"
@@ -40,6 +41,7 @@ def run(args: argparse.Namespace) -> int:
     devices = [load_device(n) for n in names]
     if args.json:
         print_json(
+            NAME,
             {
                 "devices": [
                     {
@@ -50,9 +52,10 @@ def run(args: argparse.Namespace) -> int:
                     }
                     for n, d in zip(names, devices, strict=True)
                 ]
-            }
+            },
         )
         return 0
     for n, d in zip(names, devices, strict=True):
-        print(f"{n:14s} {d.n_links} links, L = {d.total_length * 1e6:.3g} um  {d.description}")
+        L = quantity(d.total_length, length_unit(d.total_length), 3)
+        print(f"{n:14s} {d.n_links} links, L = {L}  {d.description}")
     return 0

@@ -6,6 +6,7 @@ import argparse
 
 from magswim.cli.commands._common import print_json
 from magswim.cli.commands._device import add_device_argument, device_from_args, parameter_list
+from magswim.cli.commands._output import SOLVED_DIGITS
 
 NAME = "fit"
 HELP = "fit device parameters to measured speeds (exact model, intervals, identifiability)"
@@ -75,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         units = du.display_units(device, file_units)
         files = [toml, *write_fit_plot(res, fine, v, band, out / "fit.png", units=units)]
     if args.json:
-        print_json(res.as_json() | {"files": [str(p) for p in files]})
+        print_json(NAME, res.as_json() | {"files": [str(p) for p in files]}, digits=SOLVED_DIGITS)
         return 0
     w = "weighted by the given errors" if res.weighted else "errors estimated from the scatter"
     print(f"fit of {len(free)} parameter(s) to {data.frequency.size} points ({w})")

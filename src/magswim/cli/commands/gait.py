@@ -9,6 +9,7 @@ from magswim.cli.commands._common import (
     print_json,
     problem_from_args,
 )
+from magswim.cli.commands._output import SOLVED_DIGITS, length_unit, quantity
 from magswim.gait.measure import GAIT_METHODS, measure_gait
 
 NAME = "gait"
@@ -19,9 +20,11 @@ periodic steady state.
 
 A dimensionless run (--alpha/--beta/--eps/--omega) reports X in units of the link length l, V in
 l/t_m, and X_norm = X/(eps^2 l), V_norm = V/(eps^2 l/t_m) (paper, Fig. 2). A physical run
-(physical flags with units, or --device) reports X in um per cycle, V in um/s and body lengths
-per second at the frequency in Hz, beside the same dimensionless values; its --json keys carry
-their units: X_m, V_m_per_s, V_body_lengths_per_s, frequency_Hz, t_m_s, t_k_s.
+(physical flags with units, or --device) reports X per cycle and V in the length unit of the
+swimmer (um for a micro-swimmer) and in body lengths per second at the frequency in Hz, beside
+the same dimensionless values. The --json keys carry their units (docs/output.md): X_l,
+V_l_per_t_m (dimensionless), X_m, V_m_per_s, V_body_lengths_per_s, frequency_Hz, t_m_s, t_k_s
+(physical).
 
 examples:
   magswim gait --alpha 5 --beta 0 --eps 0.4 --omega 2.236 --json
@@ -61,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if prob.mode == "physical":
         out.update(prob.physical(float(res.X), float(res.V)))
     else:
-        out.update({"X": X, "V": V})
+        out.update({"X_l": X, "V_l_per_t_m": V})
     out.update(
         {
             "X_norm": X / eps / eps if eps > 0 else None,
@@ -77,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         out["device"] = prob.name
     out.update({k: v for k, v in res.extra.items() if k in ("n_harmonics", "floquet_multipliers")})
     if args.json:
-        print_json(out)
+        print_json(NAME, out, digits=SOLVED_DIGITS)
         return 0
     g = prob.inputs()
     ab = (
@@ -88,11 +91,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"{ab}eps = {eps:.6g}, omega = {g['omega']:.6g} / t_m   [{res.method}: {res.message}]")
     if prob.mode == "physical":
         ph = prob.physical(float(res.X), float(res.V))
+        lu = length_unit(l)
         print(
-            f"f = {ph['frequency_Hz']:.6g} Hz: X = {float(res.X) * 1e6:.6g} um per cycle, "
-            f"V = {float(res.V) * 1e6:.6g} um/s = {ph['V_body_lengths_per_s']:.4g} body lengths/s"
+            f"f = {ph['frequency_Hz']:.6g} Hz: X = {quantity(float(res.X), lu, 6)} per cycle, "
+            f"V = {quantity(float(res.V), lu, 6)}/s = {ph['V_body_lengths_per_s']:.4g} body "
+            "lengths/s"
         )
-        print(f"(t_m = {t_m:.4g} s; l = {l * 1e6:.4g} um)")
+        print(f"(t_m = {t_m:.4g} s; l = {quantity(l, lu)})")
     xn = "n/a" if out["X_norm"] is None else f"{out['X_norm']:.8g}"
     vn = "n/a" if out["V_norm"] is None else f"{out['V_norm']:.8g}"
     print(f"X = {X:.10g} l   (X/(eps^2 l) = {xn})")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from magswim.cli.commands._common import print_json
+from magswim.cli.commands._output import SOLVED_DIGITS
 
 CASES = ("I", "II", "III")
 
@@ -31,7 +32,7 @@ def register(parser: argparse.ArgumentParser) -> None:
         "(alpha = 0), III = both free",
     )
     parser.add_argument(
-        "--json", action="store_true", help="print one JSON object instead of text (no unit)"
+        "--json", action="store_true", help="print one JSON object instead of text (docs/output.md)"
     )
     parser.set_defaults(func=run)
 
@@ -49,17 +50,9 @@ def run(args: argparse.Namespace) -> int:
         "X_norm": d.X_norm,
         "stable": d.stable,
         "message": d.message,
-    } | {
-        "units": {
-            "alpha": "1",
-            "beta": "1",
-            "omega_v": "1/t_m",
-            "V_norm": "eps^2 l/t_m",
-            "X_norm": "eps^2 l",
-        }
     }
     if args.json:
-        print_json(out)
+        print_json(NAME, out, digits=SOLVED_DIGITS)
     else:
         print(
             f"case {d.case}: alpha = {d.alpha:.6g}, beta = {d.beta:.6g}, "

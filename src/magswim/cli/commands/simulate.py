@@ -16,6 +16,7 @@ from magswim.cli.commands._common import (
     print_json,
     problem_from_args,
 )
+from magswim.cli.commands._output import SOLVED_DIGITS, exact
 from magswim.errors import ParameterError
 from magswim.solvers.integrate import METHODS, simulate
 
@@ -35,9 +36,9 @@ DESCRIPTION = """\
 Integrate the nonlinear equations of motion (paper, eq. 3) from q(0) = (x, y, theta, phi_1, ...)
 and write the trajectory as CSV and a PNG (+ PDF) with the theta-phi and x-y planes (paper,
 Fig. 1(b)-(c)). Times are in s (physical flags, --device) or t_m (dimensionless flags); lengths
-in m or l; angles in rad. The CSV header names the unit of each column: "t [s],x [m],y [m],
-theta [rad],phi [rad]" (physical) or "t [t_m],x [l],y [l],theta [rad],phi [rad]"
-(dimensionless); an N-link device has phi1 .. phi{N-1}.
+in m or l; angles in rad. The CSV header names the unit of each column as the JSON keys do
+(docs/output.md): "t_s,x_m,y_m,theta_rad,phi_rad" (physical) or
+"t_t_m,x_l,y_l,theta_rad,phi_rad" (dimensionless); an N-link device has phi1 .. phi{N-1}.
 
 Work bound: at most 1000 field periods, and at most 5e4 + 2e3 per period right-hand side
 evaluations (an integration that needs more stops with integration_failed). For the periodic
@@ -150,6 +151,13 @@ def _check_work(args: argparse.Namespace, prob, t_end: float) -> float:  # noqa:
     return n_periods
 
 
+def csv_columns(names: str, prob) -> list[str]:  # noqa: ANN001
+    """The CSV's column names, the unit in each (docs/output.md): ``t_s, x_m, y_m, theta_rad,
+    phi_rad`` (physical) or ``t_t_m, x_l, y_l, theta_rad, phi_rad`` (dimensionless)."""
+    tu, lu = ("s", "m") if prob.mode == "physical" else ("t_m", "l")
+    return [f"t_{tu}", f"x_{lu}", f"y_{lu}", *(f"{a}_rad" for a in names.split(",")[2:])]
+
+
 def _write(traj, stem: Path, names: str, prob, plot: tuple[str, float] | None) -> list[str]:  # noqa: ANN001
     """Write ``STEM.csv`` and (unless ``plot`` is None) ``STEM.png``/``.pdf``. The CSV is in
     SI (``s``, ``m``) for a physical run and in ``t_m``, ``l`` for a dimensionless one; the
@@ -157,9 +165,8 @@ def _write(traj, stem: Path, names: str, prob, plot: tuple[str, float] | None) -
     stem.parent.mkdir(exist_ok=True)
     csv = stem.with_suffix(".csv")
     data = np.column_stack([traj.t, traj.q])
-    tu, lu = ("s", "m") if prob.mode == "physical" else ("t_m", "l")
-    angles = ",".join(f"{a} [rad]" for a in names.split(",")[2:])
-    header = f"t [{tu}],x [{lu}],y [{lu}],{angles}"
+    tu = "s" if prob.mode == "physical" else "t_m"
+    header = ",".join(csv_columns(names, prob))
     np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.12g")
     files = [str(csv)]
     if plot is not None:
@@ -194,17 +201,25 @@ def run(args: argparse.Namespace) -> int:
     )
     plot = None if args.no_plot else plot_length_unit(args, prob)
     files = _write(traj, stem, names, prob, plot)
+    tu = "s" if prob.mode == "physical" else "t_m"
+    columns = csv_columns(names, prob)
+    t_given = args.t_end is not None and args.periods is None
     summary = {
         "files": files,
-        "t_end": t_end,
+        f"t_end_{tu}": exact(t_end) if t_given else t_end,
         "status": traj.status.label,
         "message": traj.message,
         "nfev": traj.nfev,
-        "final_state": traj.q[-1],
+        "final_state": dict(zip(columns[1:], traj.q[-1], strict=True)),
         **prob.inputs(),
     }
+    if prob.mode == "physical":
+        summary |= {"frequency_Hz": prob.physical(0.0, 0.0)["frequency_Hz"], "t_m_s": prob.t_m}
     if args.json:
-        print_json(summary)
+        print_json(NAME, summary, digits=SOLVED_DIGITS)
     else:
-        print(f"integrated to t = {t_end:.6g} ({traj.nfev} evaluations); wrote {', '.join(files)}")
+        print(
+            f"integrated to t = {t_end:.6g} {tu} ({traj.nfev} evaluations); "
+            f"wrote {', '.join(files)}"
+        )
     return 0

@@ -11,6 +11,7 @@ import sys
 import numpy as np
 
 from magswim.cli.commands._common import positive_int, print_json
+from magswim.cli.commands._output import SOLVED_DIGITS
 from magswim.errors import ParameterError
 
 NAME = "sweep"
@@ -338,15 +339,15 @@ def _report(args: argparse.Namespace, res) -> int:  # noqa: ANN001
         "points": int(res.points),
         "points_done": int(res.points_done),
         "points_computed": int(res.points_computed),
-        "status": counts,
-        "elapsed_s": res.elapsed_s,
-        "X_norm_min": res.X_norm_min,
-        "X_norm_max": res.X_norm_max,
+        "points_by_status": counts,
+        "elapsed_s": round(float(res.elapsed_s), 3),
+        "min_X_norm": res.X_norm_min,
+        "max_X_norm": res.X_norm_max,
         "chunks_recomputed": len(res.chunks_recomputed),
         "notes": res.notes,
     }
     if args.json:
-        print_json(summary)
+        print_json(NAME, summary, digits=SOLVED_DIGITS)
     else:
         status = ", ".join(f"{n} {k}" for k, n in counts.items())
         print(

@@ -9,6 +9,7 @@ import numpy as np
 
 from magswim import theory
 from magswim.cli.commands._common import finite_float, positive_float, print_json
+from magswim.cli.commands._output import exact, length_unit, quantity, zero_small
 
 NAME = "theory"
 HELP = "leading-order theory: stability, optimal frequencies, X and V (paper eqs. 4-10)"
@@ -21,8 +22,9 @@ V(omega_v)/(eps^2 l/t_m), and with --omega also X_norm and V_norm at that freque
 Outside the stable region of eq. (5) the steady-state quantities are null.
 
 With --device (a two-link device file or preset), alpha and beta come from the device, the
-optimal frequencies are also given in Hz (f_x, f_v), the best leading-order speed in um/s, and
---frequency [Hz] takes the place of --omega.
+optimal frequencies are also given in Hz (f_x, f_v), the best leading-order speed in the
+device's length unit per second (um/s for a micro-swimmer), and --frequency [Hz] takes the place
+of --omega. The --json keys carry their units (docs/output.md).
 
 examples:
   magswim theory --alpha 5 --json
@@ -64,7 +66,9 @@ def register(parser: argparse.ArgumentParser) -> None:
         help="with --device: field frequency [Hz] (units allowed: '14.6 Hz')",
     )
     parser.add_argument(
-        "--json", action="store_true", help="print one JSON object instead of text (no unit)"
+        "--json",
+        action="store_true",
+        help="print one JSON object instead of text (keys and units: docs/output.md)",
     )
     parser.set_defaults(func=run)
 
@@ -82,14 +86,15 @@ def _device_inputs(args: argparse.Namespace) -> tuple[float, float, float | None
     if f is not None and not f > 0:
         raise ParameterError("--frequency", args.frequency, "> 0 [Hz]")
     g = d.groups(frequency=f)
-    scales = {"t_m_s": g["t_m"], "t_k_s": g["t_k"], "l_m": d.links[0].length, "eps": g["eps"]}
+    scales = {"t_m_s": g["t_m"], "t_k_s": g["t_k"], "l_m": d.links[0].length, "eps": g["eps"],
+              "frequency_Hz": f, "device": d.name}  # fmt: skip
     return g["alpha"], g["beta"], g.get("omega"), scales
 
 
 def _physical(out: dict, s: dict) -> dict:
     """Unit-explicit values of a device's theory (SI units in the key names)."""
     t_m, l, eps = s["t_m_s"], s["l_m"], s["eps"]
-    res = {"t_m_s": t_m, "t_k_s": s["t_k_s"], "eps": eps}
+    res = {"t_m_s": t_m, "t_k_s": s["t_k_s"], "l_m": l, "eps": eps}
     for w, key in (("omega_x", "f_x_Hz"), ("omega_v", "f_v_Hz")):
         res[key] = None if out[w] is None else out[w] / (2 * math.pi * t_m)
     res["V_max_m_per_s"] = (
@@ -97,7 +102,7 @@ def _physical(out: dict, s: dict) -> dict:
     )
     res["X_max_m"] = None if out["X_max_norm"] is None else out["X_max_norm"] * eps**2 * l
     if "V_norm" in out:
-        res["frequency_Hz"] = out["omega"] / (2 * math.pi * t_m)
+        res["frequency_Hz"] = exact(s["frequency_Hz"], converted=True)
         res["V_m_per_s"] = None if out["V_norm"] is None else out["V_norm"] * eps**2 * l / t_m
     return res
 
@@ -123,21 +128,17 @@ def evaluate(alpha: float, beta: float, omega: float | None = None) -> dict[str,
         "X_max_norm": _num(theory.X_max_norm(alpha=alpha, beta=beta, where_unstable=nan)),
         "V_max_norm": _num(theory.V_max_norm(alpha=alpha, beta=beta, where_unstable=nan)),
     }
-    units = {
-        "eigenvalues": "1/t_m",
-        "omega_x": "1/t_m",
-        "omega_v": "1/t_m",
-        "X_max_norm": "eps^2 l",
-        "V_max_norm": "eps^2 l/t_m",
-    }
     if omega is not None:
         out["omega"] = omega
         out["psi"] = float(theory.psi(omega=omega, alpha=alpha, beta=beta))
         out["X_norm"] = _num(theory.X_norm(omega=omega, alpha=alpha, beta=beta, where_unstable=nan))
         out["V_norm"] = _num(theory.V_norm(omega=omega, alpha=alpha, beta=beta, where_unstable=nan))
-        units.update(omega="1/t_m", X_norm="eps^2 l", V_norm="eps^2 l/t_m")
-    out["units"] = units
     return out
+
+
+def _complex_text(re: float, im: float) -> str:
+    re, im = zero_small([re, im], math.hypot(re, im))
+    return f"{re + 0.0:.6g}" if im == 0 else f"{re + 0.0:.6g}{im:+.6g}i"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -154,12 +155,16 @@ def run(args: argparse.Namespace) -> int:
         alpha, beta, omega = args.alpha, 0.0 if args.beta is None else args.beta, args.omega
     args.alpha, args.beta, args.omega = alpha, beta, omega
     out = evaluate(alpha, beta, omega)
-    if scales is not None:
-        out["physical"] = _physical(out, scales)
+    if scales is None:  # the inputs, echoed as given
+        out["alpha"], out["beta"] = exact(alpha), exact(beta)
+        if omega is not None:
+            out["omega"] = exact(omega)
+    else:
+        out = {"device": scales["device"], **out, "physical": _physical(out, scales)}
     if args.json:
-        print_json(out)
+        print_json(NAME, out)
         return 0
-    lam = ", ".join(f"{e['real']:.6g}{e['imag']:+.6g}i" for e in out["eigenvalues"])  # type: ignore[index, union-attr]
+    lam = ", ".join(_complex_text(e["real"], e["imag"]) for e in out["eigenvalues"])  # type: ignore[index, union-attr]
     print(
         f"alpha = {args.alpha:.6g}, beta = {args.beta:.6g}: "
         f"{'stable' if out['stable'] else 'UNSTABLE'} (eq. 5); eigenvalues {lam} [1/t_m]"
@@ -178,9 +183,19 @@ def run(args: argparse.Namespace) -> int:
             print(f"{key}(omega={args.omega:.6g}) = {'n/a' if v is None else f'{v:.6g}'} [{unit}]")
     if scales is not None:
         ph = out["physical"]
-        txt = ", ".join(
-            f"{k} = {'n/a' if ph[k] is None else f'{ph[k]:.4g}'}"
-            for k in ("f_x_Hz", "f_v_Hz", "V_max_m_per_s")
+        lu = length_unit(scales["l_m"])
+
+        def hz(v: float | None) -> str:
+            return "n/a" if v is None else f"{v:.4g} Hz"
+
+        print(
+            f"device {args.device} (t_m = {ph['t_m_s']:.4g} s, eps = {ph['eps']:.3g}): "
+            f"f_x = {hz(ph['f_x_Hz'])}, f_v = {hz(ph['f_v_Hz'])}, "
+            f"X_max = {quantity(ph['X_max_m'], lu)}, V_max = {quantity(ph['V_max_m_per_s'], lu)}/s"
         )
-        print(f"device {args.device} (t_m = {ph['t_m_s']:.4g} s, eps = {ph['eps']:.3g}): {txt}")
+        if "V_m_per_s" in ph:
+            print(
+                f"at f = {ph['frequency_Hz']:.6g} Hz: V = {quantity(ph['V_m_per_s'], lu)}/s "
+                "(leading order, eq. 8)"
+            )
     return 0

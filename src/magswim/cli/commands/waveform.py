@@ -6,6 +6,13 @@ import argparse
 import math
 
 from magswim.cli.commands._common import print_json
+from magswim.cli.commands._output import (
+    SOLVED_DIGITS,
+    field_unit,
+    length_unit,
+    quantity,
+    zero_small,
+)
 
 NAME = "waveform"
 HELP = "optimal field waveform: maximise V over the Fourier coefficients of b_y and omega"
@@ -20,7 +27,7 @@ Only stable orbits count. Gradients are exact (adjoint of the harmonic-balance e
 
 Reports omega [1/t_m], V_norm = V/(eps_max^2 l/t_m) (a sinusoid of amplitude eps_max gives the
 usual V_norm of eq. 8), the best sinusoid under the same limit (its frequency optimised), the
-gain, the coefficients b_y_cos, b_y_sin (units of b_x) and the verified max |b_y|. With a device,
+gain, the coefficients of b_y (units of b_x) and the verified max |b_y|. With a device,
 --max-field and --max-frequency take physical units ("4 mT", "30 Hz") and the frequency and
 speed are also given in Hz and um/s.
 
@@ -191,63 +198,12 @@ def run(args: argparse.Namespace) -> int:
         max_field=max_field,
         max_frequency=wmax,
     )
-    res = {
-        "omega": opt.omega,
-        "V_norm": opt.V_norm,
-        "V_norm_sinusoid": opt.V_norm_sinusoid,
-        "omega_sinusoid": opt.omega_sinusoid,
-        "gain": opt.gain,
-        "b_y_cos": list(opt.by_cos),
-        "b_y_sin": list(opt.by_sin),
-    }
-    if opt.vary_bx:
-        res |= {"b_x_cos": list(opt.bx_cos), "b_x_sin": list(opt.bx_sin)}  # type: ignore[arg-type]
-    res |= {
-        "constraint": opt.constraint,
-        "eps_max": opt.eps_max,
-        "harmonics": opt.harmonics,
-        "max_abs_b_y": opt.max_abs_b_y,
-        "max_abs_B": opt.max_abs_B,
-        "rms_b_y": opt.rms_b_y,
-        "X_norm": opt.X_norm,
-        "floquet_max": opt.floquet_max,
-        "evaluations": opt.evaluations,
-        "message": opt.message,
-    }
-    if opt.max_field is not None:
-        res["max_field"] = opt.max_field
-    units = {
-        "omega": "1/t_m",
-        "V_norm": "eps_max^2 l/t_m",
-        "V_norm_sinusoid": "eps_max^2 l/t_m",
-        "omega_sinusoid": "1/t_m",
-        "b_y_cos": "b_x",
-        "b_y_sin": "b_x",
-        "max_abs_b_y": "b_x",
-        "max_abs_B": "b_x",
-        "rms_b_y": "b_x",
-        "X_norm": "eps_max^2 l",
-    }
-    if device is not None:
-        scale = opt.eps_max**2 * opt.length / opt.t_m
-        res |= {
-            "device": device.name,
-            "frequency": opt.omega / (2 * math.pi * opt.t_m),
-            "frequency_sinusoid": opt.omega_sinusoid / (2 * math.pi * opt.t_m),
-            "V": opt.V_norm * scale,
-            "V_sinusoid": opt.V_norm_sinusoid * scale,
-            "b_x": device.field.b_x,
-            "t_m": opt.t_m,
-            "l": opt.length,
-        }
-        units |= {"frequency": "Hz", "frequency_sinusoid": "Hz", "V": "m/s", "V_sinusoid": "m/s",
-                  "b_x": "T", "t_m": "s", "l": "m"}  # fmt: skip
+    res = waveform_json(opt, device)
     files = []
     if out_dir is not None:
         files = write_outputs(opt, out_dir, device, args.device)
-    res["units"] = units
     if args.json:
-        print_json(res | {"files": [str(p) for p in files]})
+        print_json(NAME, res | {"files": [str(p) for p in files]}, digits=SOLVED_DIGITS)
         return 0
     _print_text(opt, res, device)
     for p in files:
@@ -255,34 +211,112 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def waveform_json(opt, device) -> dict:  # noqa: ANN001
+    """The JSON object of ``magswim waveform`` (docs/output.md): fields in units of ``b_x``
+    (``_over_b_x``), speeds normalised by ``eps_max^2 l/t_m`` (``_norm``), omega in 1/t_m, and
+    with a device the same in SI units; the best sinusoid under the same limit in ``sinusoid``."""
+    coef = [*opt.by_cos, *opt.by_sin, *(opt.bx_cos if opt.vary_bx else ())]
+    coef += list(opt.bx_sin) if opt.vary_bx else []
+    top = max((abs(c) for c in coef), default=0.0)  # the coefficients' scale
+
+    def coefficients(values) -> list[float]:  # noqa: ANN001
+        return zero_small(values, top)
+
+    res: dict[str, object] = {
+        "omega": opt.omega,
+        "V_norm": opt.V_norm,
+        "X_norm": opt.X_norm,
+        "gain": opt.gain,
+        "b_y_cos_over_b_x": coefficients(opt.by_cos),
+        "b_y_sin_over_b_x": coefficients(opt.by_sin),
+    }
+    if opt.vary_bx:
+        res |= {
+            "b_x_cos_over_b_x": coefficients(opt.bx_cos),
+            "b_x_sin_over_b_x": coefficients(opt.bx_sin),
+        }
+    res |= {
+        "constraint": opt.constraint,
+        "eps_max": opt.eps_max,
+        "harmonics": opt.harmonics,
+        "max_abs_b_y_over_b_x": opt.max_abs_b_y,
+        "max_abs_B_over_b_x": opt.max_abs_B,
+        "rms_b_y_over_b_x": opt.rms_b_y,
+        "floquet_max": opt.floquet_max,
+        "evaluations": opt.evaluations,
+        "message": opt.message,
+    }
+    if opt.max_field is not None:
+        res["max_field_over_b_x"] = opt.max_field
+    sinusoid: dict[str, object] = {"omega": opt.omega_sinusoid, "V_norm": opt.V_norm_sinusoid}
+    if device is not None:
+        scale = opt.eps_max**2 * opt.length / opt.t_m
+        b_x = device.field.b_x
+        res |= {
+            "device": device.name,
+            "frequency_Hz": opt.omega / (2 * math.pi * opt.t_m),
+            "V_m_per_s": opt.V_norm * scale,
+            "X_m": opt.X_norm * opt.eps_max**2 * opt.length,
+            "b_x_T": b_x,
+            "b_y_limit_T": opt.eps_max * b_x,
+            "max_abs_b_y_T": opt.max_abs_b_y * b_x,
+            "max_abs_B_T": opt.max_abs_B * b_x,
+            "t_m_s": opt.t_m,
+            "l_m": opt.length,
+        }
+        sinusoid |= {
+            "frequency_Hz": opt.omega_sinusoid / (2 * math.pi * opt.t_m),
+            "V_m_per_s": opt.V_norm_sinusoid * scale,
+        }
+    res["sinusoid"] = sinusoid
+    return res
+
+
 def _print_text(opt, res: dict, device) -> None:  # noqa: ANN001
+    """The result as text: with a device, fields in its field unit (mT), speeds in its length
+    unit per second (um/s), frequencies in Hz; without one, the paper's units."""
+    if device is not None:
+        fu, lu = field_unit(device.field.b_x), length_unit(opt.length)
+        b_x = device.field.b_x
+
+        def field(v: float) -> str:
+            return quantity(v * b_x, fu, 6)
+    else:
+
+        def field(v: float) -> str:
+            return f"{v:.6g} b_x"
+
     lim = {"peak": "max |b_y| <=", "rms": "sqrt(2) RMS(b_y) <="}[opt.constraint]
     if opt.vary_bx and opt.constraint == "peak":
-        lim_text = f"max |B| <= {opt.max_field:.6g} b_x"
+        lim_text = f"max |B| <= {field(opt.max_field)}"
     else:
-        lim_text = f"{lim} {opt.eps_max:.6g} b_x"
+        lim_text = f"{lim} {field(opt.eps_max)}"
     who = f"device {device.name}" if device is not None else (
         f"alpha = {opt.alpha:.6g}, beta = {opt.beta:.6g}")  # fmt: skip
     print(f"optimal waveform for {who}, {opt.harmonics} harmonics, {lim_text}:")
-    freq = f" ({res['frequency']:.6g} Hz)" if device is not None else ""
-    print(f"  omega = {opt.omega:.6g} [1/t_m]{freq}")
-    print(f"  V = {opt.V_norm:.6g} [eps_max^2 l/t_m]" + (
-        f" = {res['V'] * 1e6:.4g} um/s" if device is not None else ""))  # fmt: skip
-    fs = f" ({res['frequency_sinusoid']:.6g} Hz)" if device is not None else ""
-    print(f"  best sinusoid: V = {opt.V_norm_sinusoid:.6g} [eps_max^2 l/t_m] at omega = "
-          f"{opt.omega_sinusoid:.6g} [1/t_m]{fs}")  # fmt: skip
+    sin = res["sinusoid"]
+    if device is not None:
+        print(f"  f = {res['frequency_Hz']:.6g} Hz (omega = {opt.omega:.6g} / t_m)")
+        print(f"  V = {quantity(res['V_m_per_s'], lu)}/s (V_norm = {opt.V_norm:.6g})")
+        print(f"  best sinusoid: V = {quantity(sin['V_m_per_s'], lu)}/s at "
+              f"f = {sin['frequency_Hz']:.6g} Hz (V_norm = {opt.V_norm_sinusoid:.6g})")  # fmt: skip
+    else:
+        print(f"  omega = {opt.omega:.6g} [1/t_m]")
+        print(f"  V = {opt.V_norm:.6g} [eps_max^2 l/t_m]")
+        print(f"  best sinusoid: V = {opt.V_norm_sinusoid:.6g} [eps_max^2 l/t_m] at omega = "
+              f"{opt.omega_sinusoid:.6g} [1/t_m]")  # fmt: skip
     print(f"  gain = {opt.gain:.4f}")
-    cols = [("b_y cos", opt.by_cos), ("b_y sin", opt.by_sin)]
+    cols = [("b_y cos", res["b_y_cos_over_b_x"]), ("b_y sin", res["b_y_sin_over_b_x"])]
     if opt.vary_bx:
-        cols += [("b_x cos", opt.bx_cos), ("b_x sin", opt.bx_sin)]
-    top = max(abs(v) for _, c in cols for v in c) or 1.0
-    print("  coefficients of cos(n omega t), sin(n omega t) [b_x]:")
+        cols += [("b_x cos", res["b_x_cos_over_b_x"]), ("b_x sin", res["b_x_sin_over_b_x"])]
+    unit = fu[0] if device is not None else "b_x"
+    scale = (b_x / fu[1]) if device is not None else 1.0
+    print(f"  coefficients of cos(n omega t), sin(n omega t) [{unit}]:")
     print("     n" + "".join(f"{name:>13s}" for name, _ in cols))
     for n in range(opt.harmonics):
-        vals = [c[n] if abs(c[n]) > 1e-10 * top else 0.0 for _, c in cols]
-        print(f"  {n + 1:4d}" + "".join(f"{v:13.6g}" for v in vals))
-    print(f"  verified: max |b_y| = {opt.max_abs_b_y:.9g} b_x, max |B| = {opt.max_abs_B:.6g} b_x,"
-          f" RMS(b_y) = {opt.rms_b_y:.6g} b_x; max |Floquet multiplier| = "
+        print(f"  {n + 1:4d}" + "".join(f"{c[n] * scale + 0.0:13.6g}" for _, c in cols))
+    print(f"  verified: max |b_y| = {field(opt.max_abs_b_y)}, max |B| = {field(opt.max_abs_B)},"
+          f" RMS(b_y) = {field(opt.rms_b_y)}; max |Floquet multiplier| = "
           f"{opt.floquet_max:.3g} (stable)")  # fmt: skip
     print(f"  ({opt.evaluations} periodic solves; {opt.message})")
 
