@@ -35,11 +35,12 @@ def test_curve_json_matches_library_and_writes_files(tmp_path, capsys):
     assert code == 0
     js = json.loads(out)
     ref = device_curve(load_device("example"), np.geomspace(1, 100, 7))
-    np.testing.assert_allclose(js["V_m_per_s"], ref.V_m_per_s, rtol=1e-12)
+    # printed to 10 significant digits (docs/output.md): rounding <= 5e-10 relative
+    np.testing.assert_allclose(js["V_m_per_s"], ref.V_m_per_s, rtol=6e-10)
     assert js["status"] == ["success"] * 7
     assert (tmp_path / "c" / "curve.csv").exists() and (tmp_path / "c" / "curve.png").exists()
     code, out, _ = run(["curve", "--device", "example", "--frequency", "14.6 Hz"], capsys)
-    assert code == 0 and "um/s" in out and "body lengths/s" in out
+    assert code == 0 and "\u00b5m/s" in out and "body lengths/s" in out
 
 
 def _data(tmp_path, err=True):

@@ -13,8 +13,6 @@ import argparse
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from magswim.cli.commands._output import exact
 from magswim.cli.commands._output import print_document as print_json  # noqa: F401
 from magswim.errors import ParameterError

@@ -32,7 +32,9 @@ def register(parser: argparse.ArgumentParser) -> None:
         "(alpha = 0), III = both free",
     )
     parser.add_argument(
-        "--json", action="store_true", help="print one JSON object instead of text (docs/output.md)"
+        "--json",
+        action="store_true",
+        help="print one JSON object instead of text (no unit; docs/output.md)",
     )
     parser.set_defaults(func=run)
 

@@ -68,7 +68,7 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--json",
         action="store_true",
-        help="print one JSON object instead of text (keys and units: docs/output.md)",
+        help="print one JSON object instead of text (no unit; keys and units: docs/output.md)",
     )
     parser.set_defaults(func=run)
 
