@@ -27,21 +27,23 @@ def test_design_outputs_agree_and_stay_in_the_allowed_range(tmp_path, capsys, mo
                  "--max-frequency", "50Hz", "--json", "--out", str(tmp_path / "d")])  # fmt: skip
     js = json.loads(capsys.readouterr().out)
     assert code == 0
-    f_best = js["parameters"]["frequency"]["value"]
+    f_best = js["parameters"]["frequency"]["value_Hz"]
     # one best frequency: the plot marks the design's frequency and speed, not a grid point's
-    assert seen["best"][0] == f_best and seen["best_label"] == "design"
+    # (the JSON holds 10 significant digits, docs/output.md: rounding <= 5e-10 relative)
+    assert seen["best"][0] == pytest.approx(f_best, rel=6e-10) and seen["best_label"] == "design"
     assert seen["best"][1] == pytest.approx(js["V_m_per_s"], rel=1e-9)
     # the plot spans the searched range, capped at --max-frequency
     f = seen["curve"].frequency_Hz
     assert f.max() == pytest.approx(50.0) and f.min() == pytest.approx(js["frequency_range_Hz"][0])
     # the starting device's curve beside the designed one, and its own best point
     assert seen["start"].device.name == "example"
-    assert seen["start_best"] == (js["frequency_Hz_given"], js["V_m_per_s_given"])
+    given = (js["frequency_given_Hz"], js["V_given_m_per_s"])
+    assert seen["start_best"] == pytest.approx(given, rel=6e-10)
     assert seen["units"].speed == "um/s"
     designed = load_device(tmp_path / "d" / "designed.toml")
     text = (tmp_path / "d" / "designed.toml").read_text()
     assert designed.name == "example (designed)" and seen["curve"].device.name == designed.name
-    assert designed.field.frequency == pytest.approx(f_best, rel=1e-14)
+    assert designed.field.frequency == pytest.approx(f_best, rel=6e-10)
     today = datetime.date.today().isoformat()
     src = designed.sources["joint1.stiffness"]
     assert src.startswith("designed by magswim design --device example --vary") and today in src
