@@ -33,7 +33,7 @@ def test_dimensionless_run_in_l_and_t_m(tmp_path, figures):
     stem = tmp_path / "fig1"
     assert main(["simulate", "--t-end", "5", "--points", "51", "--out", str(stem)]) == 0
     header = stem.with_suffix(".csv").read_text().splitlines()[0]
-    assert header.startswith("t [t_m],x [l],y [l]")
+    assert header.startswith("t_t_m,x_l,y_l")  # the JSON's names (docs/output.md)
     (fig,) = figures
     labels = _labels(fig)
     assert "snapshot time $t$ [$t_m$]" in labels and "$x$ [$l$]" in labels
@@ -45,7 +45,7 @@ def test_device_run_in_seconds_and_micrometres(tmp_path, figures):
     argv = ["simulate", "--device", "example", "--frequency", "10Hz", "--periods", "2"]
     assert main(argv + ["--points", "41", "--out", str(stem)]) == 0
     header = stem.with_suffix(".csv").read_text().splitlines()[0]
-    assert header.startswith("t [s],x [m],y [m]")
+    assert header.startswith("t_s,x_m,y_m")
     data = np.loadtxt(stem.with_suffix(".csv"), delimiter=",", skiprows=1)
     (fig,) = figures
     labels = _labels(fig)
