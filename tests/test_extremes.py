@@ -236,7 +236,8 @@ def test_runaway_outside_stable_region_is_reported_by_march():
             ChainModel.dimensionless(alpha=-10.0, beta=0.0, eps=0.4, omega=1.0),
             max_nfev_per_period=5000,
         )
-    assert exc.value.status is SolverStatus.INTEGRATION_FAILED
+    # the joint angle passes marching.JOINT_ANGLE_LIMIT before the evaluation bound
+    assert exc.value.status is SolverStatus.DIVERGED
 
 
 # ------------------------------------------------------------------ sweeps at the extremes

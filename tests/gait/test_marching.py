@@ -11,6 +11,7 @@ from magswim import (
     NumericalError,
     OscillatingField,
     ParameterError,
+    SolverStatus,
     Swimmer,
     TransientNotSettledError,
     march_gait,
@@ -85,13 +86,104 @@ def test_unsettled_transient_raises_clear_error():
 
 def test_runaway_unstable_swimmer_is_reported():
     # alpha = -10, beta = 0 violates eq. (5): the joint spins ever faster (negative linear
-    # spring), the integration is stopped and reported rather than running forever.
+    # spring); the march stops where a joint angle passes JOINT_ANGLE_LIMIT (a periodic gait
+    # bends the joint by a fraction of a turn) instead of following the divergence for minutes.
     model = ChainModel.dimensionless(alpha=-10.0, beta=0.0, eps=0.4, omega=1.0)
+    with pytest.raises(NumericalError, match="joint angle passed 100 rad.*unstable_par") as exc:
+        march_gait(model)
+    assert exc.value.status is SolverStatus.DIVERGED
+
+
+def test_work_bounds_name_their_limit():
+    # the per-period and total evaluation bounds: a one-line message naming each
     with pytest.raises(NumericalError, match="right-hand side evaluations"):
-        march_gait(model, max_nfev_per_period=20_000)
+        march_gait(fig1_model(), max_nfev_per_period=20)
+    with pytest.raises(NumericalError, match="max_nfev = 2000"):
+        march_gait(fig1_model(), max_nfev=2000)
 
 
 def test_needs_a_periodic_field():
     model = ChainModel(Swimmer(), CustomField(lambda t: np.zeros(np.shape(t) + (2,))))
     with pytest.raises(ParameterError, match="period"):
         march_gait(model)
+
+
+# The issue-21 point: the straight state is unstable (theory.is_stable is False, the periodic
+# method says unstable_parameters), and the march from rest settles on a bent shape.
+ISSUE_POINT = dict(
+    alpha=2.497119784179631, beta=-0.7516329627436877, eps=0.6076276898698837,
+    omega=15.26808287073665,
+)  # fmt: skip
+
+
+def test_march_on_another_branch_says_so():
+    from magswim import periodic_orbit, simulate, theory
+
+    model = ChainModel.dimensionless(**ISSUE_POINT)
+    assert not theory.is_stable(alpha=ISSUE_POINT["alpha"], beta=ISSUE_POINT["beta"])
+    assert periodic_orbit(model).status is SolverStatus.UNSTABLE_PARAMETERS
+    res = march_gait(model)
+    assert res.extra["branch"] == "other"
+    assert res.extra["periodic_status"] == "unstable_parameters"
+    assert "another branch" in res.message and "unstable_parameters" in res.message
+    mult = np.abs(res.extra["floquet_multipliers"])
+    assert np.max(mult) < 1
+    # independent check that the settled state is a periodic orbit: one more period by
+    # simulate (its own integration) returns to the same shape (to the settling tolerance,
+    # 1e-6 rad is far above it) and moves by the same X (rtol_X = 1e-8, so 1e-6 is loose)
+    q = res.extra["final_state"]
+    traj = simulate(model, model.period, q0=q, rtol=1e-11, atol=1e-13)
+    end = traj.q[-1]
+    assert np.max(np.abs(np.angle(np.exp(1j * (end[2:] - q[2:]))))) < 1e-6
+    assert end[0] - q[0] == pytest.approx(res.X, rel=1e-6)
+    # the joint is bent far from the straight state (|a| = 2.27 rad at the period start)
+    assert abs(q[3]) > 1.0
+
+
+def test_march_on_the_straight_branch_matches_the_periodic_method():
+    from magswim import periodic_gait
+
+    model = ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.4, omega=2.236)
+    res = march_gait(model)
+    ref = periodic_gait(model)
+    assert res.extra["branch"] == "straight" and res.success
+    # two methods: march settles to rtol_X = 1e-8, the periodic solver to ~1e-12
+    assert res.X == pytest.approx(ref.X, rel=1e-7)
+    # Floquet multipliers of the finite-difference period map against Hill's method (forward
+    # differences with step 1e-6: first-order error ~1e-6 of the multipliers' size)
+    mine = np.sort(np.abs(res.extra["floquet_multipliers"]))
+    hill = np.sort(np.abs(ref.extra["floquet_multipliers"]))
+    assert mine == pytest.approx(hill, abs=1e-4)
+
+
+def test_slow_transient_stops_at_once_with_the_predicted_periods():
+    from magswim import periodic_gait
+
+    # omega t_m = 1000: the transient decays by 0.1 % per period; settling would take about
+    # 1.5e4 periods, far beyond max_nfev (it ran 64-100 s before this bound)
+    model = ChainModel.dimensionless(alpha=1.0, beta=0.0, eps=1.0, omega=1000.0)
+    with pytest.raises(TransientNotSettledError, match="more periods.*max_nfev") as exc:
+        march_gait(model, max_nfev=300_000)
+    # the contraction it names is the orbit's largest Floquet multiplier (Hill's method,
+    # 0.998923); the march's finite-difference map agrees to ~1e-6
+    factor = float(str(exc.value).split("by a factor ")[1].split()[0])
+    hill = max(abs(m) for m in periodic_gait(model).extra["floquet_multipliers"])
+    assert factor == pytest.approx(hill, abs=1e-5)
+
+
+def test_noise_limited_X_is_refused_not_returned():
+    # X ~ 0.02 to rtol_X = 1e-15 (2e-17 absolute) is below what even rtol = 1e-13 resolves
+    with pytest.raises(NumericalError, match="cannot resolve X") as exc:
+        march_gait(fig1_model(), rtol_X=1e-15, atol_X=1e-20, min_periods=6)
+    assert exc.value.status is SolverStatus.INACCURATE
+
+
+def test_costly_check_is_refused(monkeypatch):
+    from magswim.gait import marching
+
+    # the tighter re-integration may take CHECK_WORK times the period's work; with 0 it always
+    # exceeds it, so the verification of X stops with a message naming the bound
+    monkeypatch.setattr(marching, "CHECK_WORK", 0)
+    with pytest.raises(NumericalError, match="0 times the .* evaluations") as exc:
+        march_gait(fig1_model())
+    assert exc.value.status is SolverStatus.INACCURATE

@@ -32,6 +32,7 @@ def march_gait(
     atol: float = 1e-12,
     max_nfev_per_period: int = 100_000,
     max_nfev: int | None = None,
+    classify: bool = True,
 ) -> GaitResult:
     """Displacement per cycle ``X`` and speed ``V`` by marching through the transient.
 
@@ -51,6 +52,28 @@ def march_gait(
     ``extra["X_error_estimate"]``, and ``V = X/T = omega X/(2 pi)`` (paper, text before eq. 8).
     ``X`` is accurate to ``max(rtol_X |X|, atol_X)``: a displacement below ``atol_X`` is
     resolved only to ``atol_X``.
+
+    What the march settled into is classified (``classify``): the Floquet multipliers of the
+    settled orbit are the eigenvalues of ``M`` (``extra["floquet_multipliers"]``); a modulus
+    above 1 raises :class:`~magswim.errors.NumericalError` (``UNSTABLE_ORBIT``). The periodic
+    solver (:func:`~magswim.solvers.periodic.periodic_orbit`) then gives the paper's
+    straight-state branch at the same parameters, and ``extra["branch"]`` says whether the
+    marched orbit is that orbit (``"straight"``: the same shape at the period start to 1e-3 rad,
+    or the same ``X``) or another stable periodic orbit (``"other"``: e.g. a bent shape where the
+    straight state is unstable, eq. 5, and the periodic method reports
+    ``unstable_parameters``); the message says which, and why the two methods differ.
+
+    The work is bounded, each limit stopping the march with a one-line message naming it: a
+    joint angle beyond :data:`JOINT_ANGLE_LIMIT` is a runaway (``DIVERGED``: no bounded state);
+    from period :data:`FIRST_CHECK` on (then at doubling periods), a march not yet settled
+    measures the integration noise of ``X`` (the period integrated 100 times tighter) and stops
+    with ``INACCURATE`` when even the tightest tolerance could not resolve ``X`` to its
+    tolerance (a small net displacement of a large stroke, e.g. ``omega t_m = 1e-6``), and
+    predicts the periods still needed from the contraction ``r`` of the period map, ``log(tol
+    (1 - r)/(r d))/log r`` for a change ``d`` per period: when that exceeds twice what
+    ``max_periods`` or ``max_nfev`` leave, it stops at once with
+    :class:`~magswim.errors.TransientNotSettledError` (e.g. ``omega t_m = 1000``, where the
+    transient decays by 0.1 % per period).
 
     Parameters
     ----------
@@ -76,14 +99,19 @@ def march_gait(
         Bound on right-hand side evaluations in all (the work bound; ``None``: only
         ``max_periods`` bounds the work); past it a :class:`~magswim.errors.NumericalError`
         with status ``INTEGRATION_FAILED``.
+    classify
+        Classify the settled orbit (Floquet multipliers, and its branch against the periodic
+        solver's); ``False`` skips both.
 
     Raises
     ------
     TransientNotSettledError
         When ``X`` has not settled within ``max_periods`` periods.
     NumericalError
-        When the integrator fails, or the tighter re-integration disagrees (status
-        ``NOT_CONVERGED``).
+        When the integrator fails, the tighter re-integration disagrees (status
+        ``NOT_CONVERGED``), the integration noise keeps ``X`` from its tolerance
+        (``INACCURATE``), a joint runs away (``DIVERGED``), or the settled orbit is unstable
+        (``UNSTABLE_ORBIT``).
     """
     period = model.period
     if period is None:
@@ -116,7 +144,8 @@ def march_gait(
                 continue
             result = run.test_settled(k + 1)
             if result is not None:
-                return result
+                return _classified(result, run) if classify else result
+            run.check_progress(k + 1, int(max_periods))
     change = float(np.max(np.abs(run.history[-1] - run.history[-2])))
     raise TransientNotSettledError(
         f"the transient did not settle within {max_periods} periods (t = {run.t:.6g}): "
@@ -129,6 +158,45 @@ def march_gait(
 
 #: Tightest integrator tolerance the automatic tightening goes to.
 RTOL_FLOOR = 1e-13
+
+#: Tightest absolute tolerance the automatic tightening goes to (angles are O(1) rad: an
+#: atol of 1e-16 is below their rounding, and the integrator then crawls).
+ATOL_FLOOR = 1e-15
+
+#: A joint angle beyond this [rad] (about 16 turns of the joint) is a runaway: a periodic
+#: gait bends each joint by a fraction of a turn (the paper's straight-state orbits by
+#: ``O(eps)``), so the march stops there instead of following the divergence for minutes.
+JOINT_ANGLE_LIMIT = 100.0
+
+#: The first period at which a march that has not settled checks that it can (integration
+#: noise of ``X``, periods still needed); then at 2, 4, 8... times this period.
+FIRST_CHECK = 6
+
+#: Spectral radius of the period map above which the marched orbit is unstable (1 up to the
+#: finite-difference error of the map, whose step is 1e-6).
+UNSTABLE_RADIUS = 1.0 + 1e-3
+
+#: Shape distance [rad] below which the marched orbit is the periodic solver's orbit.
+SAME_ORBIT = 1e-3
+
+
+#: A re-integration of a period at 100 times tighter tolerances may take at most this many
+#: times the work of the period itself (a higher-order method needs about 2-3 times).
+CHECK_WORK = 5
+
+
+class _CheckTooCostly(Exception):
+    """The tighter re-integration of a period passed :data:`CHECK_WORK` times its work."""
+
+    def __init__(self, rt: float, at: float, nfev: int) -> None:
+        self.rt, self.at, self.nfev = rt, at, nfev
+
+
+class _Runaway(Exception):
+    """A joint angle passed :data:`JOINT_ANGLE_LIMIT` during the integration."""
+
+    def __init__(self, t: float, angle: float) -> None:
+        self.t, self.angle = t, angle
 
 
 @dataclass
@@ -154,15 +222,22 @@ class _March:
     mono: np.ndarray | None = None
     grad_X: np.ndarray | None = None
     noise: np.ndarray | None = None  # integration noise of X at the current tolerances
+    last_nfev: int = 0  # work of the last period
+    next_check: int = FIRST_CHECK
+    checked_rt: float | None = None  # tolerance at which the noise of X was last measured
+    progress_radius: np.ndarray | None = None  # contraction of the period map (progress check)
 
     def start(self, q0: np.ndarray) -> None:
         self.q = q0.copy()
         self.offset = self.q[..., 0:2].copy()
         self.q[..., 0:2] = 0.0
 
-    def one_period(self, q_start: np.ndarray, t0: float, rt: float, at: float) -> np.ndarray:
+    def one_period(
+        self, q_start: np.ndarray, t0: float, rt: float, at: float, *, check: bool = False
+    ) -> np.ndarray:
         """States after one period from ``q_start`` (any leading shape broadcasting with the
-        model's batch shape)."""
+        model's batch shape). ``check``: a re-integration at tighter tolerances, bounded by
+        :data:`CHECK_WORK` times the work of the last period (past it :class:`_CheckTooCostly`)."""
         shape = q_start.shape
         model = self.model
         if self.max_nfev is not None and self.nfev >= self.max_nfev:
@@ -173,24 +248,57 @@ class _March:
                 SolverStatus.INTEGRATION_FAILED,
             )
 
+        calls = [0]
+        joints = shape[-1] > 3  # q = (x, y, theta_1, joint angles...)
+
         def rhs(tt: float, y: np.ndarray) -> np.ndarray:
-            return model.rhs(tt, y.reshape(shape)).ravel()
+            q = y.reshape(shape)
+            calls[0] += 1
+            if joints:
+                worst = float(np.max(np.abs(q[..., 3:])))
+                if not worst <= JOINT_ANGLE_LIMIT:
+                    raise _Runaway(tt, worst)
+            return model.rhs(tt, q).ravel()
 
         limit = self.max_nfev_per_period
+        if check and self.last_nfev:
+            limit = min(limit, CHECK_WORK * self.last_nfev)
+        per_period = limit
         if self.max_nfev is not None:
             limit = max(1, min(limit, self.max_nfev - self.nfev))
-        traj = solve(
-            model,
-            q_start,
-            (t0, t0 + self.period),
-            t_eval=np.array([t0 + self.period]),
-            method=self.method,
-            rtol=rt,
-            atol=at,
-            max_nfev=limit,
-            rhs=rhs,
-        )
+        try:
+            traj = solve(
+                model,
+                q_start,
+                (t0, t0 + self.period),
+                t_eval=np.array([t0 + self.period]),
+                method=self.method,
+                rtol=rt,
+                atol=at,
+                max_nfev=limit,
+                rhs=rhs,
+            )
+        except _Runaway as run:
+            self.nfev += calls[0]
+            raise NumericalError(
+                f"time-marching stopped in period {len(self.history) + 1} (t = {run.t:.6g}): a "
+                f"joint angle passed {JOINT_ANGLE_LIMIT:g} rad "
+                f"(about 16 turns): the swimmer runs away and reaches no bounded periodic state"
+                f"{_straight_state_note(model)}",
+                SolverStatus.DIVERGED,
+            ) from None
         self.nfev += traj.nfev
+        if not traj.success and traj.nfev >= limit:
+            where = f"at t = {t0:.6g}, period {len(self.history) + 1}"
+            if limit < per_period:
+                raise NumericalError(
+                    f"time-marching stopped after {self.nfev} right-hand side evaluations "
+                    f"(the limit max_nfev = {self.max_nfev}) {where}; raise max_nfev or use "
+                    "method='periodic'",
+                    SolverStatus.INTEGRATION_FAILED,
+                )
+            if check and limit < self.max_nfev_per_period:
+                raise _CheckTooCostly(rt, at, traj.nfev)
         if not traj.success:
             raise NumericalError(
                 f"integration failed in period {len(self.history) + 1}: {traj.status.message}: "
@@ -199,18 +307,41 @@ class _March:
             )
         return traj.q[-1]
 
+    def check_period(self, t0: float, rt: float, at: float) -> np.ndarray:
+        """The last period again at the tighter tolerances ``rt, at`` (bounded work)."""
+        try:
+            return self.one_period(self.q_start, t0, rt, at, check=True)
+        except _CheckTooCostly as exc:
+            X = float(np.max(np.abs(self.history[-1])))
+            raise NumericalError(
+                f"time-marching cannot check X = {X:.6g} (period {len(self.history)}): the "
+                f"period integrated again at rtol = {exc.rt:g}, atol = {exc.at:g} takes more "
+                f"than {CHECK_WORK} times the {self.last_nfev} right-hand side evaluations of "
+                f"the period itself, so X is not verified to max({self.rtol_X:g}|X|, "
+                f"{self.atol_X:g}); loosen rtol_X/atol_X or use method='periodic'",
+                SolverStatus.INACCURATE,
+            ) from None
+
     def advance(self) -> None:
         """Integrate one more period. x, y enter neither R(q) nor F(q, t): each period starts
         at x = y = 0, so that the integrator's tolerances apply to its displacement alone."""
         self.q_start = self.q
+        before = self.nfev
         self.q = self.one_period(self.q_start, self.t, self.rt, self.at)
+        self.last_nfev = self.nfev - before
         self.t += self.period
         self.history.append(self.q[..., 0].copy())
         self.offset = self.offset + self.q[..., 0:2]
         self.q[..., 0:2] = 0.0
 
+    def tighter(self) -> tuple[float, float]:
+        """Integrator tolerances 100 times tighter, down to :data:`RTOL_FLOOR` and
+        :data:`ATOL_FLOOR` (never looser than the current ones)."""
+        at = min(self.at, max(self.at * 1e-2, ATOL_FLOOR))
+        return max(self.rt * 1e-2, RTOL_FLOOR), at
+
     def _tighten(self) -> None:
-        self.rt, self.at = max(self.rt * 1e-2, RTOL_FLOOR), self.at * 1e-2
+        self.rt, self.at = self.tighter()
         self.r_contraction = None
         self.noise = None
 
@@ -249,22 +380,83 @@ class _March:
         # The transient left is still above tol. If the integration noise of X would keep the
         # change per period from ever getting below tol/factor, tighten the integrator.
         if self.noise is None and self.rt > RTOL_FLOOR:
-            tight = self.one_period(
-                self.q_start, t0, max(self.rt * 1e-2, RTOL_FLOOR), self.at * 1e-2
-            )
+            tight = self.check_period(t0, *self.tighter())
             self.noise = np.abs(tight[..., 0] - self.history[-1])
             if np.any(self.noise * factor > 0.5 * tol):
-                self.rt, self.at = max(self.rt * 1e-2, RTOL_FLOOR), self.at * 1e-2
+                self.rt, self.at = self.tighter()
                 self.noise = None  # re-estimated at the new tolerances
         return None
+
+    def check_progress(self, periods: int, max_periods: int) -> None:
+        """At :data:`FIRST_CHECK` and doubling periods, while ``X`` still changes by more than
+        its tolerance: stop when the integration noise keeps ``X`` from its tolerance even at
+        the tightest integrator tolerance, tighten when it blocks the current one, and stop
+        when the periods still needed exceed twice what the limits leave."""
+        if periods < self.next_check:
+            return
+        self.next_check *= 2
+        d = np.abs(self.history[-1] - self.history[-2])
+        tol = np.maximum(self.rtol_X * np.abs(self.history[-1]), self.atol_X)
+        if np.all(d <= tol):
+            return
+        t0 = self.t - self.period
+        if self.checked_rt != self.rt:  # the noise of X: the period again, 100x tighter
+            self.checked_rt = self.rt
+            rt, at = self.tighter()
+            noise = np.abs(self.check_period(t0, rt, at)[..., 0] - self.history[-1])
+            best = noise * (RTOL_FLOOR / self.rt)  # the error scales with rtol, at best
+            if np.any(best > tol):
+                i = int(np.argmax(best / tol))
+                X = float(np.ravel(self.history[-1])[i])
+                raise NumericalError(
+                    f"time-marching cannot resolve X = {X:.6g} to max({self.rtol_X:g}|X|, "
+                    f"{self.atol_X:g}) = {float(np.ravel(tol)[i]):.3g}: its integration noise "
+                    f"is {float(np.ravel(noise)[i]):.3g} at rtol = {self.rt:g}, so about "
+                    f"{float(np.ravel(best)[i]):.3g} even at the tightest rtol = "
+                    f"{RTOL_FLOOR:g} (X is a small net displacement of a larger stroke); "
+                    "loosen rtol_X/atol_X or use method='periodic'",
+                    SolverStatus.INACCURATE,
+                )
+            if np.any(noise > 0.5 * tol):
+                self.rt, self.at = rt, at
+                return
+        if self.progress_radius is None:
+            self.progress_radius = _linearised_period_map(
+                self.q_start, t0, self.one_period, self.rt, self.at
+            )[0]
+        r = np.asarray(self.progress_radius, dtype=float)
+        if np.any(r >= 1.0 - 1e-6):  # neutral or growing: no prediction
+            return
+        with np.errstate(divide="ignore", invalid="ignore"):
+            need = np.log(tol * (1.0 - r) / (np.maximum(d, 1e-300) * r)) / np.log(r)
+        need = float(np.max(np.where(d > tol, np.maximum(need, 0.0), 0.0)))
+        per_period = self.nfev / periods
+        left = max_periods - periods
+        if self.max_nfev is not None:
+            left = min(left, int((self.max_nfev - self.nfev) / per_period))
+        if need > 2.0 * left:
+            limit = (
+                f"max_nfev = {self.max_nfev} right-hand side evaluations (about "
+                f"{per_period:.0f} per period)"
+                if self.max_nfev is not None and left < max_periods - periods
+                else f"max_periods = {max_periods}"
+            )
+            raise TransientNotSettledError(
+                f"time-marching would need about {need:.3g} more periods to settle (after "
+                f"{periods}): the transient decays by a factor {float(np.max(r)):.6g} per "
+                f"period (the period map's contraction), and X changes by "
+                f"{float(np.max(d)):.3g} per period against a tolerance of "
+                f"{float(np.min(tol)):.3g}; the limit is {limit}: use method='periodic'",
+                SolverStatus.NOT_SETTLED,
+            )
 
     def verified(self, tol: np.ndarray, periods: int, *, final: bool) -> GaitResult | None:
         """Check the settled period's X against the same period integrated 100x tighter;
         ``None`` when they disagree (unless ``final``: then raise)."""
         X_k = self.history[-1]
         t0 = self.t - self.period
-        rt, at = max(self.rt * 1e-2, RTOL_FLOOR), self.at * 1e-2
-        q_tight = self.one_period(self.q_start, t0, rt, at)
+        rt, at = self.tighter()
+        q_tight = self.check_period(t0, rt, at)
         X_t = q_tight[..., 0]
         err = np.abs(X_t - X_k)
         if not np.all(err <= tol):
@@ -301,6 +493,120 @@ class _March:
             },
             scales=paper_scales(self.model),
         )
+
+
+def _periodic_reference(model: ChainModel):  # noqa: ANN202 - a PeriodicOrbit or None
+    """The periodic solver's orbit at the same parameters (the paper's straight-state branch,
+    or the flipped one), or ``None`` where it does not apply to the model."""
+    from magswim.solvers.periodic import periodic_orbit
+
+    try:
+        with np.errstate(all="ignore"):
+            return periodic_orbit(model)
+    except (ValueError, RuntimeError, TypeError):  # a model the periodic solver does not take
+        return None
+
+
+def _straight_state_note(model: ChainModel) -> str:
+    """``"; the straight state is unstable here ..."`` where the periodic solver says so."""
+    ref = _periodic_reference(model)
+    if ref is None:
+        return ""
+    flat = np.asarray(ref.status, dtype=object).ravel()
+    if any(st is SolverStatus.UNSTABLE_PARAMETERS for st in flat):
+        return (
+            " (the straight state is unstable here: eq. 5 violated, the periodic method reports "
+            "unstable_parameters)"
+        )
+    return ""
+
+
+def _angle_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Largest distance between angle vectors, modulo 2 pi [rad]."""
+    return np.max(np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))), axis=-1)
+
+
+def _classified(result: GaitResult, run: _March) -> GaitResult:
+    """``result`` with what the march settled into: the Floquet multipliers of the settled
+    orbit (eigenvalues of the period map's Jacobian), and whether the orbit is the periodic
+    solver's (the straight-state branch) or another one; raises for an unstable orbit."""
+    mult = np.linalg.eigvals(run.mono)
+    order = np.argsort(-np.abs(mult), axis=-1)
+    mult = np.take_along_axis(mult, order, axis=-1)
+    radius = np.max(np.abs(mult), axis=-1)
+    X = np.asarray(result.X, dtype=float)
+    if np.any(radius > UNSTABLE_RADIUS):
+        i = int(np.argmax(radius))
+        raise NumericalError(
+            f"time-marching settled X = {float(np.ravel(X)[i]):.6g} on an unstable orbit: the "
+            f"period map has a Floquet multiplier of modulus {float(np.ravel(radius)[i]):.6g} "
+            "> 1, so the state would not persist; no stable gait was reached",
+            SolverStatus.UNSTABLE_ORBIT,
+        )
+    start = run.q_start[..., 2:]  # shape (theta_1, joint angles) at the start of the period
+    ref = _periodic_reference(run.model)
+    shape = np.shape(X)
+    branch = np.full(shape, "unknown", dtype=object)
+    ref_status = np.full(shape, None, dtype=object)
+    if ref is not None:
+        ref_status = np.asarray(ref.status, dtype=object).reshape(shape)
+        ok = np.vectorize(lambda st: st.ok, otypes=[bool])(ref_status)
+        X_ref = np.asarray(ref.X, dtype=float).reshape(shape)
+        with np.errstate(all="ignore"):
+            ref_start = ref.shape_at(0.0).reshape(shape + (start.shape[-1],))
+            same = (_angle_distance(start, ref_start) <= SAME_ORBIT) | (
+                np.abs(X - X_ref) <= np.maximum(1e-6 * np.abs(X_ref), 10 * run.atol_X)
+            )
+        branch = np.where(ok & same, "straight", "other").astype(object)
+    r_text = f"max |Floquet multiplier| = {float(np.max(radius)):.3g}"
+    message = result.message
+    others = [i for i, b in enumerate(np.ravel(branch)) if b == "other"]
+    if others:
+        i = others[0]
+        st = np.ravel(ref_status)[i]
+        a = np.reshape(start, (-1, start.shape[-1]))[i]
+        bend = ", ".join(f"{v:.3g}" for v in a[1:]) if a.size > 1 else ""
+        where = f"{len(others)} of {branch.size} points: " if shape else ""
+        if st is SolverStatus.UNSTABLE_PARAMETERS or st is SolverStatus.UNSTABLE_ORBIT:
+            why = (
+                "the straight state is unstable here (eq. 5 violated), where the periodic "
+                "method reports unstable_parameters"
+                if st is SolverStatus.UNSTABLE_PARAMETERS
+                else "the straight-state orbit is unstable here (the periodic method reports "
+                "unstable_orbit)"
+            )
+            message += (
+                f"; {where}a stable periodic orbit ({r_text}) of another branch, not the "
+                f"paper's straight-state gait: {why}; at the period start the joint angle is "
+                f"{bend} rad"
+            )
+        elif st is not None and st.ok:
+            message += (
+                f"; {where}a stable periodic orbit ({r_text}) other than the periodic method's "
+                f"(X = {float(np.ravel(ref.X)[i]):.6g}): two stable orbits coexist and the "
+                f"march from the initial state reached this one (joint angle {bend} rad at the "
+                "period start)"
+            )
+        else:
+            label = "n/a" if st is None else st.label
+            message += f"; stable ({r_text}); the periodic method reports {label}"
+    else:
+        message += f"; stable ({r_text})"
+        if ref is not None:
+            message += ", the periodic method's orbit"
+    extra = dict(result.extra)
+    extra.update(
+        floquet_multipliers=mult.tolist() if not shape else mult,
+        branch=str(branch.item()) if not shape else branch,
+        periodic_status=(
+            (None if ref_status.item() is None else ref_status.item().label)
+            if not shape
+            else ref_status
+        ),
+    )
+    result.message = message
+    result.extra = extra
+    return result
 
 
 def _linearised_period_map(q_start, t0, one_period, rtol, atol):  # noqa: ANN001, ANN201
