@@ -3,7 +3,7 @@
 Both write the same GIF (the paper's Fig. 1 swimmer, the default 8 periods x 20 frames, 800 x
 500 px) in the same run; the baseline is :meth:`matplotlib.animation.Animation.save` with
 :class:`~matplotlib.animation.PillowWriter`, which redraws the whole figure for every frame (how
-``write_animation`` rendered before). Prints both times and their ratio.
+``write_movie`` rendered before). Prints both times and their ratio.
 
 Run: ``MPLBACKEND=Agg python benchmarks/bench_animation.py``
 """

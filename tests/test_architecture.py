@@ -158,3 +158,28 @@ def test_the_checker_sees_a_violation(tmp_path):
     assert found == {"magswim", "magswim.gait", "magswim.paper.numbers", "magswim.theory"}
     layers = documented_layers()
     assert all(layer_of(m, layers) > layer_of("magswim.model.bad", layers) for m in found)
+
+
+#: What a solver may import of the model: the assembled model and the shape-dynamics contract
+#: (with the factory choosing its evaluator). Concrete drag models (``rft``), bodies, magnetics,
+#: kinematics, joint laws and the evaluators themselves are the model's business: a new one must
+#: plug in without a solver knowing it.
+SOLVER_MODEL_IMPORTS = {
+    "magswim.model",
+    "magswim.model.chain",
+    "magswim.model.shape_contract",
+    "magswim.model.shape_dynamics",
+}
+
+
+def test_solvers_see_the_model_through_its_contract_only():
+    modules = all_modules()
+    violations = []
+    for name, path in modules.items():
+        if not name.startswith("magswim.solvers"):
+            continue
+        seen = {m for m in imported_modules(path, modules) if m.startswith("magswim.model")}
+        violations += [f"{name} imports {m}" for m in sorted(seen - SOLVER_MODEL_IMPORTS)]
+    assert not violations, "\n".join(violations)
+    # the rule has teeth: the model package does hold concrete components the solvers avoid
+    assert {"magswim.model.rft", "magswim.model.body", "magswim.model.two_link"} <= set(modules)

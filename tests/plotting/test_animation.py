@@ -56,16 +56,16 @@ def test_gif_has_every_frame_and_moves(model, tmp_path):
 def test_mp4_when_ffmpeg_is_available(model, tmp_path):
     if not anim.ffmpeg_available():
         pytest.skip("no ffmpeg executable on this machine")
-    out = anim.write_animation(model, tmp_path / "m.mp4", periods=0.5, frames_per_period=6)
+    out = anim.write_movie(model, tmp_path / "m.mp4", periods=0.5, frames_per_period=6).path
     assert out.stat().st_size > 0
 
 
 def test_invalid_outputs(model, tmp_path, monkeypatch):
     with pytest.raises(ParameterError, match="gif"):
-        anim.write_animation(model, tmp_path / "m.avi")
+        anim.write_movie(model, tmp_path / "m.avi")
     monkeypatch.setattr(anim, "ffmpeg_available", lambda: False)
     with pytest.raises(ParameterError, match="ffmpeg"):
-        anim.write_animation(model, tmp_path / "m.mp4")
+        anim.write_movie(model, tmp_path / "m.mp4")
     with pytest.raises(ParameterError, match="frames_per_period"):
         anim.animation_data(model, frames_per_period=1)
 

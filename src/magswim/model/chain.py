@@ -1,9 +1,18 @@
-"""The swimmer model: a :class:`~magswim.parameters.Swimmer` in a field, with its joint laws.
+"""The swimmer model: a :class:`~magswim.parameters.Swimmer` in a field, assembled from components.
 
-:class:`ChainModel` binds parameters to the unitless core of :mod:`magswim.model.equations` and
-gives the right-hand side ``qdot = f(t, q)`` of eq. (3), vectorised over a batch of states. With
-:meth:`ChainModel.dimensionless` the parameters themselves may be arrays (a batch of parameter
-points), which is what sweeps and the periodic solver use.
+:class:`ChainModel` composes the model components, each a protocol in its own module:
+
+* the **body** (:mod:`magswim.model.body`): the links, their lengths, drag coefficients and
+  magnetic moments;
+* the **drag model** (:mod:`magswim.model.drag`; local resistive-force theory,
+  :mod:`magswim.model.rft`, by default): the resistance ``R(q)``;
+* the **magnetics** (:mod:`magswim.model.magnetics`): the field's forces on the link moments;
+* the **elasticity** (:mod:`magswim.model.elasticity`): the joint laws;
+* the **kinematics** (:mod:`magswim.model.kinematics`; planar): how ``q`` moves the links;
+
+and assembles the equations of motion ``R(q) qdot = F(q, t)`` (eq. 3) from them, vectorised
+over a batch of states. With :meth:`ChainModel.dimensionless` the parameters themselves may be
+arrays (a batch of parameter points), which is what sweeps and the periodic solver use.
 """
 
 from __future__ import annotations
@@ -15,10 +24,20 @@ import numpy as np
 from magswim import _validation as check
 from magswim.errors import ParameterError
 from magswim.model import equations as eq
+from magswim.model.body import LinkBody
+from magswim.model.drag import DragModel
+from magswim.model.elasticity import Joints
 from magswim.model.joints import JointLaw, LinearSpring
+from magswim.model.kinematics import Kinematics, PlanarChain
+from magswim.model.magnetics import LinkMoments, Magnetics
+from magswim.model.rft import LocalRFT
 from magswim.parameters import units
 from magswim.parameters.field import Field, FourierField, OscillatingField
 from magswim.parameters.swimmer import Swimmer
+
+_RFT = LocalRFT()
+_MOMENTS = LinkMoments()
+_PLANAR = PlanarChain()
 
 
 class _BatchOscillatingField:
@@ -51,6 +70,14 @@ class ChainModel:
     joints
         One :class:`~magswim.model.joints.JointLaw` per joint; defaults to linear springs
         ``tau = -k_j phi_j`` with the swimmer's stiffnesses.
+    drag
+        The :class:`~magswim.model.drag.DragModel`; local resistive-force theory
+        (:class:`~magswim.model.rft.LocalRFT`, eq. 1) by default.
+    magnetics
+        The :class:`~magswim.model.magnetics.Magnetics`; moments along the links
+        (:class:`~magswim.model.magnetics.LinkMoments`, eq. 3) by default.
+    kinematics
+        The :class:`~magswim.model.kinematics.Kinematics`; the planar chain by default.
     """
 
     def __init__(
@@ -58,6 +85,10 @@ class ChainModel:
         swimmer: Swimmer,
         field: Field | None = None,
         joints: Sequence[JointLaw] | None = None,
+        *,
+        drag: DragModel | None = None,
+        magnetics: Magnetics | None = None,
+        kinematics: Kinematics | None = None,
     ) -> None:
         if not isinstance(swimmer, Swimmer):
             raise ParameterError("swimmer", swimmer, "a magswim.Swimmer")
@@ -82,6 +113,15 @@ class ChainModel:
             linear_stiffness=np.array([j.k for j in joints]) if linear else None,
             batch_shape=(),
         )
+        for name, value, kind in (
+            ("drag", drag, DragModel),
+            ("magnetics", magnetics, Magnetics),
+            ("kinematics", kinematics, Kinematics),
+        ):
+            if value is not None:
+                if not isinstance(value, kind):
+                    raise ParameterError(name, value, f"a {kind.__name__} (magswim.model)")
+                setattr(self, name, value)
 
     def _bind(
         self,
@@ -107,6 +147,21 @@ class ChainModel:
         self.c_n = c_n
         self._linear_stiffness = linear_stiffness
         self.batch_shape: tuple[int, ...] = batch_shape
+        self.body = LinkBody(lengths, magnetizations, c_t, c_n)
+        self.elasticity = Joints(joints, linear_stiffness)
+        self.drag: DragModel = _RFT
+        self.magnetics: Magnetics = _MOMENTS
+        self.kinematics: Kinematics = _PLANAR
+
+    @property
+    def default_components(self) -> bool:
+        """Whether the model has the paper's drag, magnetics and kinematics (local RFT, moments
+        along planar links): what the closed-form two-link evaluator encodes."""
+        return (
+            type(self.drag) is LocalRFT
+            and type(self.magnetics) is LinkMoments
+            and type(self.kinematics) is PlanarChain
+        )
 
     @property
     def linear_stiffness(self) -> np.ndarray | None:
@@ -216,36 +271,33 @@ class ChainModel:
 
     # ------------------------------------------------------------------ equations of motion
     def joint_torques(self, q: np.ndarray) -> np.ndarray:
-        """Joint torques ``tau_j(phi_j)`` [N m], shape ``(..., N-1)``."""
-        phi = np.asarray(q, dtype=float)[..., 3:]
-        if self._linear_stiffness is not None:
-            return -self._linear_stiffness * phi
-        return np.stack([j.torque(phi[..., i]) for i, j in enumerate(self.joints)], axis=-1)
+        """Joint torques ``tau_j(phi_j)`` [N m], shape ``(..., N-1)`` (the elasticity)."""
+        return self.elasticity.torques(self.kinematics.joint_angles(q))
 
     def B(self, t: np.ndarray | float) -> np.ndarray:  # noqa: N802
         """The field at time(s) ``t``, shape ``np.shape(t) + (2,)``."""
         return self.field.B(t)
 
     def resistance(self, q: np.ndarray) -> np.ndarray:
-        """Resistance matrix ``R(q)``, shape ``(..., N+2, N+2)``."""
-        return eq.resistance_matrix(q, self.lengths, self.c_t, self.c_n)
+        """Resistance matrix ``R(q)``, shape ``(..., N+2, N+2)`` (the drag model)."""
+        return self.drag.resistance(q, self.body, self.kinematics)
+
+    def forces_in(self, q: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """Generalised forces ``F(q, B)`` in the field ``B``: magnetic plus joint forces."""
+        f = self.magnetics.forces(q, B, self.body, self.kinematics)
+        return f + self.kinematics.joint_forces(self.joint_torques(q), f.shape[:-1])
 
     def forces(self, t: np.ndarray | float, q: np.ndarray) -> np.ndarray:
         """Generalised forces ``F(q, t)``, shape ``(..., N+2)``."""
-        return eq.generalized_forces(q, self.B(t), self.magnetizations, self.joint_torques(q))
+        return self.forces_in(q, self.B(t))
 
     def velocities(self, q: np.ndarray, B: np.ndarray) -> np.ndarray:
         """``qdot`` solving ``R(q) qdot = F(q, B)`` at states ``q`` (``(..., N+2)``) in the field
         ``B`` (``(..., 2)``): the equations of motion assembled from the model's components."""
-        return eq.velocities(
-            q,
-            B,
-            self.lengths,
-            self.magnetizations,
-            self.c_t,
-            self.c_n,
-            self.joint_torques(q),
-        )
+        r = self.resistance(q)
+        f = self.forces_in(q, B)
+        r, f = np.broadcast_arrays(r, f[..., None])
+        return np.linalg.solve(r, f)[..., 0]
 
     def rhs(self, t: np.ndarray | float, q: np.ndarray) -> np.ndarray:
         """``qdot`` at time(s) ``t`` and state(s) ``q`` (shape ``(..., N+2)``), eq. (3)."""
@@ -263,7 +315,8 @@ class ChainModel:
     def balance_residuals(
         self, t: np.ndarray | float, q: np.ndarray, qdot: np.ndarray
     ) -> np.ndarray:
-        """Net force (x, y), net torque and joint torque balances from eq. (1) directly."""
+        """Net force (x, y), net torque and joint torque balances from eq. (1) directly (local
+        resistive-force theory and the link moments, whatever the model's components)."""
         return eq.balance_residuals(
             q,
             qdot,

@@ -68,7 +68,12 @@ def shape_dynamics(model: ChainModel, *, fast: bool = True) -> ShapeDynamics:
             return TwoLinkShapeDynamics(wave, **params)
         return GenericShapeDynamics(params=params, wave=wave)
     f = model.field
-    two_link = fast and model.n_links == 2 and model.linear_stiffness is not None
+    two_link = (
+        fast
+        and model.n_links == 2
+        and model.linear_stiffness is not None
+        and model.default_components
+    )
     common = dict(
         l1=model.lengths[0],
         l2=model.lengths[1],

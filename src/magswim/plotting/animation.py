@@ -269,7 +269,7 @@ def build_animation(
     interval_ms: float = 1000.0 / FPS,
 ) -> tuple[Figure, animation.FuncAnimation]:
     """An interactive matplotlib animation of ``data`` (one frame per sample, blitted when the
-    view is fixed). :func:`write_animation` renders files without it, faster."""
+    view is fixed). :func:`write_movie` renders files without it, faster."""
     scene = _Scene(data, time_unit=time_unit, length_unit=length_unit, dpi=dpi)
     anim = animation.FuncAnimation(
         scene.fig, scene.update, frames=len(data.t), interval=interval_ms, blit=not scene.follow
@@ -353,7 +353,7 @@ def _chain(first: np.ndarray, rest: Iterator[np.ndarray]) -> Iterator[np.ndarray
 
 @dataclass(frozen=True)
 class Movie:
-    """What :func:`write_animation` wrote.
+    """What :func:`write_movie` wrote.
 
     Attributes
     ----------
@@ -378,36 +378,6 @@ class Movie:
         return self.frames / self.fps
 
 
-def write_animation(
-    model: ChainModel,
-    out: str | Path,
-    *,
-    periods: float = PERIODS,
-    frames_per_period: int = FRAMES_PER_PERIOD,
-    transient_periods: float = 0.0,
-    fps: int = FPS,
-    dpi: int = DPI,
-    time_unit: str = "t_m",
-    length_unit: str = "l",
-    q0: np.ndarray | None = None,
-) -> Path:
-    """Integrate ``model`` and write the animation to ``out`` (``.gif`` or ``.mp4``).
-
-    Returns the path; :func:`write_movie` does the same and returns a :class:`Movie` (frames,
-    playing time, size).
-
-    Raises
-    ------
-    ParameterError
-        For another suffix, ``.mp4`` without an ffmpeg executable, or parameters out of range.
-    """
-    return write_movie(
-        model, out, periods=periods, frames_per_period=frames_per_period,
-        transient_periods=transient_periods, fps=fps, dpi=dpi, time_unit=time_unit,
-        length_unit=length_unit, q0=q0,
-    ).path  # fmt: skip
-
-
 def write_movie(
     model: ChainModel,
     out: str | Path,
@@ -421,7 +391,8 @@ def write_movie(
     length_unit: str = "l",
     q0: np.ndarray | None = None,
 ) -> Movie:
-    """:func:`write_animation`, returning a :class:`Movie` description of the file.
+    """Integrate ``model`` and write the animation to ``out`` (``.gif`` or ``.mp4``); returns a
+    :class:`Movie` (the path, frames, playing time, size).
 
     Parameters
     ----------
@@ -438,6 +409,11 @@ def write_movie(
     time_unit, length_unit
         Units shown: ``"t_m"``, ``"l"`` for a dimensionless model; for a model in SI units any
         time and length unit (``"s"``, ``"um"``), to which the model's values are converted.
+
+    Raises
+    ------
+    ParameterError
+        For another suffix, ``.mp4`` without an ffmpeg executable, or parameters out of range.
     """
     out = Path(out)
     suffix = out.suffix.lower()

@@ -1,7 +1,7 @@
 """Defaults and bounds of the swimmer animation (no matplotlib import: the command line reads
 them to build its help without loading matplotlib)."""
 
-#: Defaults of :func:`write_animation` and ``magswim animate``: 8 field periods at 20 frames per
+#: Defaults of :func:`write_movie` and ``magswim animate``: 8 field periods at 20 frames per
 #: period shown at 10 frames per second, i.e. 2 s of movie per field period and a 16.1 s movie
 #: (long enough to watch the start from rest and several steady strokes before the GIF loops;
 #: 10 fps is an exact 100 ms GIF frame delay).
