@@ -43,7 +43,7 @@ def test_rates_of_a_chain_are_its_equations_of_motion():
 def test_length_scale_and_mean_field():
     m = ChainModel(Swimmer.chain(3, length=[1.0, 0.5, 0.9]), OscillatingField(2.0, 0.5, 1.0))
     dyn = GenericShapeDynamics(m)
-    assert dyn.length_scale().tolist() == [0.25 * 0.8]
+    assert dyn.length_scale()[0] == pytest.approx(0.25 * 0.8, rel=1e-15)  # eps^2 mean(l)
     assert [float(v[0]) for v in dyn.mean_field()] == [2.0, 0.0]
     odd = ChainModel(Swimmer(), CustomField(lambda t: np.stack([np.cos(t), np.sin(t)], -1), 6.0))
     assert GenericShapeDynamics(odd).mean_field() is None

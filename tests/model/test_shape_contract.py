@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _points import random_two_link
 
 from magswim.model.generic_shape import GenericShapeDynamics
 from magswim.model.shape_contract import Rates, ShapeDynamics
 from magswim.model.two_link import TwoLinkShapeDynamics
+from two_link_points import random_two_link
 
 
 @pytest.mark.parametrize("kind", [TwoLinkShapeDynamics, GenericShapeDynamics])

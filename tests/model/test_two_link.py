@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _points import random_two_link
 
 from magswim.errors import ParameterError
 from magswim.model.generic_shape import GenericShapeDynamics
 from magswim.model.shape_contract import ShapeDynamics
 from magswim.model.two_link import TwoLinkShapeDynamics
+from two_link_points import random_two_link
 
 
 def test_gain_reproduces_the_lab_velocity():

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from _points import random_two_link
 
 from magswim.model import equations as eq
 from magswim.model.two_link_geometry import TwoLinkConstants, geometry
+from two_link_points import random_two_link
 
 
 def test_schur_complement_is_that_of_the_generic_resistance_matrix():
