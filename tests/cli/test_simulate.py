@@ -29,9 +29,10 @@ def _labels(fig):
     return " ".join(a.get_xlabel() + " " + a.get_ylabel() for a in axes)
 
 
-def test_dimensionless_run_in_l_and_t_m(tmp_path, figures):
+def test_dimensionless_run_in_l_and_t_m(tmp_path, figures, capsys):
     stem = tmp_path / "fig1"
     assert main(["simulate", "--t-end", "5", "--points", "51", "--out", str(stem)]) == 0
+    assert "integrated to t = 5 t_m" in capsys.readouterr().out
     header = stem.with_suffix(".csv").read_text().splitlines()[0]
     assert header.startswith("t_t_m,x_l,y_l")  # the JSON's names (docs/output.md)
     (fig,) = figures
@@ -40,10 +41,11 @@ def test_dimensionless_run_in_l_and_t_m(tmp_path, figures):
     assert "[s]" not in labels and "[m]" not in labels
 
 
-def test_device_run_in_seconds_and_micrometres(tmp_path, figures):
+def test_device_run_in_seconds_and_micrometres(tmp_path, figures, capsys):
     stem = tmp_path / "micro"
     argv = ["simulate", "--device", "example", "--frequency", "10Hz", "--periods", "2"]
     assert main(argv + ["--points", "41", "--out", str(stem)]) == 0
+    assert "integrated to t = 0.2 s" in capsys.readouterr().out  # 2 periods at 10 Hz
     header = stem.with_suffix(".csv").read_text().splitlines()[0]
     assert header.startswith("t_s,x_m,y_m")
     data = np.loadtxt(stem.with_suffix(".csv"), delimiter=",", skiprows=1)

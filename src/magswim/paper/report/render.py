@@ -173,14 +173,16 @@ def _animation_section(ctx: Context) -> list[str]:
     lines = ["## Animation", ""]
     r = ctx.results.get("animation")
     if r is not None and r.ok:
-        units = f" (lengths in ${r.data['length_unit']}$, times in ${r.data['time_unit']}$)"
+        units = (
+            f"; lengths in ${r.data['length_unit']}$, times in ${r.data['time_unit']}$"
+            if "time_unit" in r.data
+            else ""
+        )
         lines += [
             f"![Animation of the Fig. 1 swimmer]({relative(r.files[0], ctx.out)})",
             "",
             "The paper's Fig. 1 swimmer from rest: the two links, the field vector "
-            "$B(t)$ and the trail of link 1's centre (supplementary movie)"
-            + (units if "time_unit" in r.data else "")
-            + ".",
+            f"$B(t)$ and the trail of link 1's centre (supplementary movie{units}).",
         ]
     else:
         lines.append(_why(r))
