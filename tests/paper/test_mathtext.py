@@ -23,3 +23,9 @@ def test_sympy_math():
     k, b = sp.symbols("k_tilde b", positive=True)
     assert mathtext.sympy_math(k * b / 2, "k", {k: r"\tilde{k}"}) == "$k = \\frac{b \\tilde{k}}{2}$"
     assert mathtext.sympy_math(sp.Rational(3, 5)) == "$\\frac{3}{5}$"
+
+
+def test_sympy_function_parentheses_without_inner_spaces():
+    phi = sp.Symbol("phi")
+    assert mathtext.to_unicode(sp.latex(sp.cos(phi))) == "cos(φ)"
+    assert mathtext.sympy_math(2 - phi, order="rev-lex") == "$2 - \\phi$"

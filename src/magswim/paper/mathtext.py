@@ -126,7 +126,8 @@ def to_unicode(latex: str) -> str:
         else:
             out.append(c)
             i += 1
-    return re.sub(r" {2,}", " ", "".join(out))
+    text = re.sub(r" {2,}", " ", "".join(out))
+    return re.sub(r"\( ", "(", re.sub(r" \)", ")", text))  # SymPy's "\\left(\\phi \\right)"
 
 
 def markdown_unicode(text: str) -> str:
@@ -152,12 +153,15 @@ def restore_mathml(html_text: str, spans: list[str]) -> str:
     return re.sub(r"MATHSPAN(\d+)END", lambda m: convert(spans[int(m.group(1))]), html_text)
 
 
-def sympy_math(expr, lhs: str = "", symbol_names: dict | None = None) -> str:
+def sympy_math(
+    expr, lhs: str = "", symbol_names: dict | None = None, order: str | None = None
+) -> str:
     """A SymPy expression as a ``$...$`` span (``sympy.latex``), optionally ``lhs = expr``;
-    ``symbol_names`` maps symbols to their LaTeX (``{k_tilde: r"\\tilde{k}"}``)."""
+    ``symbol_names`` maps symbols to their LaTeX (``{k_tilde: r"\\tilde{k}"}``); ``order`` is
+    ``sympy.latex``'s term order (``"rev-lex"``: constants and lower powers first)."""
     import sympy as sp
 
-    body = sp.latex(expr, symbol_names=symbol_names or {})
+    body = sp.latex(expr, symbol_names=symbol_names or {}, order=order)
     return f"${lhs} = {body}$" if lhs else f"${body}$"
 
 

@@ -176,7 +176,7 @@ def spring_prose(law, d0) -> list[str]:
         f"Effective stiffness of the pre-loaded spring, derived with SymPy from {energy}:",
         "",
         f"- {mathtext.sympy_math(law.effective_stiffness, 'k', names)} (paper: "
-        f"{mathtext.sympy_math(law.paper_stiffness, '', names)}; "
+        f"{mathtext.sympy_math(law.paper_stiffness, '', names, order='rev-lex')}; "
         f"{'agrees' if law.matches_paper else 'DIFFERS'})",
         f"- $\\tau(\\phi) = -k\\phi + c_3 \\phi^3 + O(\\phi^5)$ with $c_3 = $ "
         f"{mathtext.sympy_math(law.cubic_coefficient, '', names)}",
