@@ -7,6 +7,9 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 RUNTIME_STAMP := $(VENV)/.installed-runtime
 DOCS_STAMP := $(VENV)/.installed-docs
+# The test targets run pytest on every CPU (pytest-xdist); tests sharing a module-scoped fixture
+# stay together on one worker (tests/conftest.py). `make test PYTEST_PARALLEL=` runs one process.
+PYTEST_PARALLEL ?= -n auto --dist loadgroup
 
 .PHONY: demo test test-slow test-all lint format bench docs clean browser
 
@@ -43,13 +46,13 @@ browser:
 test: $(STAMP) browser
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q $(PYTEST_PARALLEL)
 
 test-slow: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m slow
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m slow $(PYTEST_PARALLEL)
 
 test-all: $(STAMP) browser
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m "slow or not slow"
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q -m "slow or not slow" $(PYTEST_PARALLEL)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

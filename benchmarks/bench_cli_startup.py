@@ -1,12 +1,18 @@
-"""Command-line latency: ``magswim gait`` and ``magswim theory`` for one point, against the time
-of ``python -c "import numpy, scipy"`` measured in the same run (the baseline).
+"""Command-line latency of the one-point commands (``gait``, ``theory``, ``optimize --case``, and
+``gait`` of a device), each against ``python -c "import numpy, scipy"`` measured in the same run
+(the baseline).
 
-Run: ``.venv/bin/python benchmarks/bench_cli_startup.py``. Prints the median wall time of each of
-``REPEAT`` runs and the ratio to the baseline (goal: at most 1.5).
+Run: ``.venv/bin/python benchmarks/bench_cli_startup.py [REPEAT]``. The commands are run in turn,
+``REPEAT`` rounds (so a change of the machine's load touches all alike); prints for each the
+median wall time, the median CPU time (user + system of the process, less sensitive to other
+programs on a shared machine) and both ratios to the baseline (goal of issue 27: at most 1.5).
 """
 
 from __future__ import annotations
 
+import os
+import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -14,13 +20,18 @@ import time
 from pathlib import Path
 
 REPEAT = 11
-BIN = Path(sys.executable).parent
+GOAL = 1.5
+_script = Path(sys.executable).parent / "magswim"
+#: The console script when installed next to this interpreter, else ``python -m``.
+MAGSWIM = [str(_script)] if _script.exists() else [sys.executable, "-m", "magswim.cli.main"]
+BASELINE = "python -c 'import numpy, scipy'"
 COMMANDS = {
-    "baseline: python -c 'import numpy, scipy'": [sys.executable, "-c", "import numpy, scipy"],
-    "magswim gait --alpha 5 --json": [str(BIN / "magswim"), "gait", "--alpha", "5", "--json"],
-    "magswim theory --alpha 5 --json": [str(BIN / "magswim"), "theory", "--alpha", "5", "--json"],
+    BASELINE: [sys.executable, "-c", "import numpy, scipy"],
+    "magswim gait --alpha 5 --json": [*MAGSWIM, "gait", "--alpha", "5", "--json"],
+    "magswim theory --alpha 5 --json": [*MAGSWIM, "theory", "--alpha", "5", "--json"],
+    "magswim optimize --case III --json": [*MAGSWIM, "optimize", "--case", "III", "--json"],
     "magswim gait --device example --frequency 14.6": [
-        str(BIN / "magswim"),
+        *MAGSWIM,
         "gait",
         "--device",
         "example",
@@ -30,22 +41,38 @@ COMMANDS = {
 }
 
 
-def median_time(argv: list[str]) -> float:
-    times = []
-    for _ in range(REPEAT):
-        t0 = time.perf_counter()
+def timed_run(argv: list[str]) -> tuple[float, float]:
+    """(wall s, CPU s of the child) of one run of ``argv``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(argv, check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def main(repeat: int = REPEAT) -> None:
+    for argv in COMMANDS.values():  # warm the file cache and the bytecode once
         subprocess.run(argv, check=True, capture_output=True)
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
-def main() -> None:
-    base = None
-    for label, argv in COMMANDS.items():
-        t = median_time(argv)
-        base = t if base is None else base
-        print(f"{label:50s} {t:7.3f} s   ratio {t / base:5.2f}")
+    walls: dict[str, list[float]] = {k: [] for k in COMMANDS}
+    cpus: dict[str, list[float]] = {k: [] for k in COMMANDS}
+    for _ in range(repeat):
+        for label, argv in COMMANDS.items():
+            w, c = timed_run(argv)
+            walls[label].append(w)
+            cpus[label].append(c)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"{repeat} rounds, load average {load:.1f} on {os.cpu_count()} CPUs; "
+          f"{shutil.which(MAGSWIM[0]) or MAGSWIM[0]}")  # fmt: skip
+    base_w = statistics.median(walls[BASELINE])
+    base_c = statistics.median(cpus[BASELINE])
+    print(f"{'command':50s} {'wall s':>7s} {'ratio':>6s} {'CPU s':>7s} {'ratio':>6s}")
+    for label in COMMANDS:
+        w, c = statistics.median(walls[label]), statistics.median(cpus[label])
+        mark = "" if label == BASELINE else ("  ok" if c / base_c <= GOAL else "  over 1.5")
+        print(f"{label:50s} {w:7.3f} {w / base_w:6.2f} {c:7.3f} {c / base_c:6.2f}{mark}")
 
 
 if __name__ == "__main__":
-    main()
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else REPEAT)
