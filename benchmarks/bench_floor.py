@@ -13,11 +13,13 @@ Solves the exact Fig. 3 grid (``N x N`` points of ``alpha, beta`` at ``omega_v``
   ``__array_ufunc__`` tallies every ufunc's output elements (a sine or cosine counted apart:
   one call, tens of flops inside libm).
 
-The same run measures what this machine achieves: a 1000 x 1000 matrix product (``2 n^3``
-flops) on one BLAS thread (the solver's batches run on one, ``threadpoolctl``), batched ``gesv``
-and ``geev`` on stacks of the matrix sizes the grid used, and an elementwise multiply of the
-batch's size. It prints the time per point of each part, its achieved GFLOP/s, and the time the
-same flops would take at the matrix product's rate (the floor).
+Every time is CPU time (``time.process_time``): the machine may be shared, and wall times there
+measure the other jobs. The same run measures what this machine achieves: a 1000 x 1000 matrix
+product (``2 n^3`` flops) on one BLAS thread (the solver's batches run on one,
+``threadpoolctl``), batched ``gesv`` and ``geev`` on stacks of the matrix sizes the grid used,
+and an elementwise multiply of the batch's size. It prints the time per point of each part, its
+achieved GFLOP/s, and two floors: the same flops at the matrix product's rate, and at the rates
+batched LAPACK and NumPy reach at the sizes used.
 
 Run: ``.venv/bin/python benchmarks/bench_floor.py [N]`` (default 100; the issue's grid is 200).
 """
@@ -54,9 +56,9 @@ class _Calls:
         self.fn, self.calls = fn, []
 
     def __call__(self, *args, **kw):  # noqa: ANN002, ANN003, ANN204
-        t = time.perf_counter()
+        t = time.process_time()
         out = self.fn(*args, **kw)
-        self.calls.append((np.shape(args[0]), time.perf_counter() - t))
+        self.calls.append((np.shape(args[0]), time.process_time() - t))
         return out
 
 
@@ -99,9 +101,9 @@ def gflops(flops: float, seconds: float) -> float:
 def best_of(fn, repeat: int = 5) -> float:  # noqa: ANN001
     times = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         fn()
-        times.append(time.perf_counter() - t)
+        times.append(time.process_time() - t)
     return min(times)
 
 
@@ -123,17 +125,17 @@ def main(n: int) -> None:
     nodes = {"count": 0, "seconds": 0.0}
 
     def rates(self, s, a, **kw):  # noqa: ANN001, ANN003, ANN202
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         out = rates_fn(self, s, a, **kw)
-        nodes["seconds"] += time.perf_counter() - t0
+        nodes["seconds"] += time.process_time() - t0
         nodes["count"] += int(np.prod(np.shape(a)[:-1]))
         return out
 
     np.linalg.solve, np.linalg.eigvals, TwoLinkShapeDynamics.rates = solve, eig, rates
     try:
-        t = time.perf_counter()
+        t = time.process_time()
         periodic_orbit(model)
-        wall_i = time.perf_counter() - t
+        cpu_i = time.process_time() - t
     finally:
         np.linalg.solve, np.linalg.eigvals = solve.fn, eig.fn
         TwoLinkShapeDynamics.rates = rates_fn
@@ -151,7 +153,7 @@ def main(n: int) -> None:
     dyn = _two_link(model)
     ops = ops_per_node(dyn)
     node_f = nodes["count"] * (ops["arithmetic"] + ops["transcendental"])
-    print(f"instrumented solve {wall_i:.2f} s wall; per solved point:")
+    print(f"instrumented solve {cpu_i:.2f} s CPU; per solved point (CPU times):")
     print(f"  LU: {dict(sorted(lu_sizes.items()))} (matrix size: count), "
           f"{lu_f / solved:.3g} flops, {lu_s / solved * 1e6:.1f} us")  # fmt: skip
     print(f"  Hill eigenvalues: {dict(sorted(ev_sizes.items()))}, {ev_f / solved:.3g} flops, "
@@ -170,12 +172,14 @@ def main(n: int) -> None:
         t_mm = best_of(lambda: big @ big, 3)
         peak = gflops(2 * 1000**3, t_mm)
         print(f"machine (one BLAS thread): 1000 x 1000 matmul {peak:.1f} GFLOP/s")
+        t_gesv, t_geev = {}, {}
         for N in sorted(set(lu_sizes) | set(ev_sizes)):
             P = 1024
             mats = rng.standard_normal((P, N, N)) + N * np.eye(N)
             rhs = rng.standard_normal((P, N, 1))
             t_lu = best_of(lambda m=mats, r=rhs: np.linalg.solve(m, r))
             t_ev = best_of(lambda m=mats: np.linalg.eigvals(m), 3)
+            t_gesv[N], t_geev[N] = t_lu / P, t_ev / P
             print(f"  {P} x ({N} x {N}): batched gesv "
                   f"{gflops(P * (2 / 3 * N**3 + 2 * N**2), t_lu):.2f} GFLOP/s "
                   f"({t_lu / P * 1e6:.2f} us each), geev {gflops(P * 10 * N**3, t_ev):.2f} "
@@ -183,10 +187,21 @@ def main(n: int) -> None:
         x = rng.standard_normal(1024 * 16)
         out = np.empty_like(x)
         t_el = best_of(lambda: np.multiply(x, x, out=out), 50)
-        print(f"  elementwise multiply of {x.size} doubles: {gflops(x.size, t_el):.2f} GFLOP/s")
+        el_rate = x.size / t_el
+        print(f"  elementwise multiply of {x.size} doubles: {el_rate / 1e9:.2f} GFLOP/s")
     floor = total_f / solved / (peak * 1e9)
     print(f"floor at the matmul rate: {floor * 1e6:.2f} us per point; measured "
           f"{per_point * 1e6:.1f} us CPU: {per_point / floor:.0f}x the floor")  # fmt: skip
+    small = (
+        sum(c * t_gesv[N] for N, c in lu_sizes.items()),
+        sum(c * t_geev[N] for N, c in ev_sizes.items()),
+        node_f / el_rate,
+    )
+    lapack_floor = sum(small) / solved
+    print(f"floor at the rates batched LAPACK and NumPy reach at these sizes: "
+          f"{lapack_floor * 1e6:.1f} us per point (LU {small[0] / solved * 1e6:.1f}, Hill "
+          f"{small[1] / solved * 1e6:.1f}, nodes {small[2] / solved * 1e6:.1f}); measured "
+          f"{per_point / lapack_floor:.2f}x it")  # fmt: skip
 
 
 def _two_link(model: ChainModel) -> TwoLinkShapeDynamics:
