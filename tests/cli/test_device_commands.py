@@ -102,7 +102,18 @@ BAD = [
     (["curve", "--device", "example", "--frequency", "1:10:1000000000"], "1 to"),
     (["curve", "--device", "example", "--frequency", "-3"], "frequency"),
     (["devices", "--show", "nope"], "--show"),
-    (["fit", "{data}", "--device", "example", "--free", "joint9.stiffness"], "parameter"),
+    (["fit", "{data}", "--device", "example", "--free", "joint9.stiffness"], "--free"),
+    (
+        ["fit", "{data}", "--device", "example", "--free", "joint1.stifness"],
+        "did you mean 'joint1.stiffness'",
+    ),  # fmt: skip
+    (
+        ["design", "--device", "example", "--vary", "joint1.stifness,frequency"],
+        "did you mean 'joint1.stiffness'",
+    ),  # fmt: skip
+    (["design", "--device", "example", "--vary", "frequncy"], "did you mean 'frequency'"),
+    (["curve", "--device", "missing.toml"], "no such file: missing.toml"),
+    (["curve", "--device", "exampel"], "did you mean 'example'"),
     (["fit", "{data}", "--device", "example", "--free", ""], "--free"),
     (["fit", "{tmp}/none.csv", "--device", "example", "--free", "joint1.stiffness"], "data"),
     (["fit", "{bad}", "--device", "example", "--free", "joint1.stiffness"], "row 2"),
@@ -136,3 +147,16 @@ def test_bad_input_is_one_line_exit_2(tmp_path, capsys, argv, word):
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(PREFIX) and word in lines[0]
+
+
+def test_vary_and_free_help_list_the_valid_names(capsys):
+    for cmd in ("design", "fit"):
+        with pytest.raises(SystemExit):
+            main([cmd, "--help"])
+        text = " ".join(capsys.readouterr().out.split())
+        for name in ("linkN.length|c_t|drag_ratio|magnetic_moment", "jointN.stiffness",
+                     "field.b_x|b_y", "fluid.viscosity", "links.length"):  # fmt: skip
+            assert name in text, (cmd, name)
+    with pytest.raises(SystemExit):
+        main(["design", "--help"])
+    assert "frequency and parameter paths" in " ".join(capsys.readouterr().out.split())

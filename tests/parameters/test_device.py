@@ -12,7 +12,7 @@ from magswim import ChainModel, OscillatingField, Swimmer, periodic_gait, period
 from magswim.errors import ParameterError
 from magswim.model.device import device_model
 from magswim.model.spring_mechanism import PreloadedSpring
-from magswim.parameters.device import load_device, parse_device, preset_names
+from magswim.parameters.device import load_device, parameter_paths, parse_device, preset_names
 
 EXAMPLE = """\
 name = "example"
@@ -201,6 +201,38 @@ def test_load_device_rejects_unknown_name(tmp_path):
     f.write_text(EXAMPLE)
     assert load_device(f).groups()["alpha"] == pytest.approx(6.0)
     assert np.isnan(parse_device(EXAMPLE.replace('viscosity = "1 mPa s"', "")).viscosity)
+
+
+def test_missing_device_file_says_no_such_file_and_lists_the_presets(tmp_path):
+    missing = tmp_path / "missing.toml"
+    with pytest.raises(ParameterError) as exc:
+        load_device(str(missing))
+    msg = str(exc.value)
+    assert f"no such file: {missing}" in msg
+    assert all(name in msg for name in preset_names())  # every preset named
+    with pytest.raises(ParameterError, match="not a file"):
+        load_device(str(tmp_path))  # a directory
+    with pytest.raises(ParameterError, match="did you mean 'example'"):
+        load_device("exampel")
+
+
+def test_misspelt_parameter_path_suggests_the_valid_one():
+    d = load_device("example")
+    with pytest.raises(ParameterError) as exc:
+        d.get("joint1.stifness")
+    msg = str(exc.value)
+    assert "did you mean 'joint1.stiffness'" in msg
+    assert all(p in msg for p in parameter_paths(d))  # the valid names listed
+    with pytest.raises(ParameterError, match="did you mean 'link2.magnetic_moment'"):
+        d.with_values({"link2.magnetic_momnt": 1e-14})
+    # the list is the device's: every path listed resolves (the example has equal links; its
+    # file gives no frequency, which with_values may set), and a three-link device has link3
+    # and joint2
+    assert all(math.isfinite(d.get(p)) for p in parameter_paths(d) if p != "field.frequency")
+    assert d.with_values({"field.frequency": 12.0}).get("field.frequency") == 12.0
+    three = parameter_paths(parse_device(THREE_LINK, "three.toml"))
+    assert {"link3.magnetic_moment", "joint2.stiffness"} <= set(three)
+    assert "link4.length" not in three and "joint3.stiffness" not in three
 
 
 @pytest.mark.parametrize("name", ["dreyfus2005", "pak2011"])

@@ -357,30 +357,77 @@ def parameter_unit(path: str) -> str:
     return SI_UNITS[kinds.get(attr, "dimensionless")]
 
 
+#: Attributes a parameter path may name on each part of a device.
+_PATH_ATTRS = {
+    "links": ("length", "c_t", "drag_ratio"),
+    "link": ("length", "c_t", "drag_ratio", "magnetic_moment"),
+    "joint": tuple(_JOINT_KINDS),
+}
+
+
+def parameter_paths(device: Device | None = None, *, n_links: int = 2) -> list[str]:
+    """Every parameter path of ``device`` (or of an ``n_links`` chain): ``link1.length`` ..
+    ``linkN.magnetic_moment`` (1-based, link1 the rear link), ``links.length``, ``links.c_t``,
+    ``links.drag_ratio`` (every link), ``joint1.stiffness`` .. (or ``k_tilde``, ``l0``, ``b`` of a
+    Fig. 4 spring joint), ``field.b_x``, ``field.b_y``, ``field.frequency``, ``fluid.viscosity``.
+
+    Examples
+    --------
+    >>> parameter_paths(n_links=2)[:3]
+    ['link1.length', 'link1.c_t', 'link1.drag_ratio']
+    >>> "joint1.stiffness" in parameter_paths(load_device("example"))
+    True
+    """
+    n = device.n_links if device is not None else n_links
+    paths = [f"link{i}.{a}" for i in range(1, n + 1) for a in _PATH_ATTRS["link"]]
+    paths += [f"links.{a}" for a in _PATH_ATTRS["links"]]
+    for j in range(1, n):
+        if device is None:
+            attrs: tuple[str, ...] = ("stiffness",)
+        elif device.joints[j - 1].is_spring_mechanism:
+            attrs = ("k_tilde", "l0", "b")
+        else:
+            attrs = ("stiffness",)
+        paths += [f"joint{j}.{a}" for a in attrs]
+    paths += [f"field.{a}" for a in _FIELD_KINDS] + [f"fluid.{a}" for a in _FLUID_KINDS]
+    return paths
+
+
+def did_you_mean(word: str, choices: list[str]) -> str | None:
+    """``"did you mean 'X'?"`` for the choice nearest ``word`` (difflib), or ``None``."""
+    import difflib
+
+    near = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
+    return f"did you mean {near[0]!r}?" if near else None
+
+
 def _split_path(path: str, device: Device) -> tuple[str, str, int]:
-    valid = (
-        "a parameter path such as link2.magnetic_moment, links.c_t, joint1.stiffness, "
-        "field.b_y, fluid.viscosity"
-    )
+    def invalid() -> ParameterError:
+        paths = parameter_paths(device)
+        return ParameterError(
+            "parameter", path, f"a parameter path of this device ({', '.join(paths)})",
+            did_you_mean(path, paths),
+        )  # fmt: skip
+
     if not isinstance(path, str) or path.count(".") != 1:
-        raise ParameterError("parameter", path, valid)
+        raise invalid()
     part, attr = path.split(".")
     if part == "fluid" and attr in _FLUID_KINDS:
         return "fluid", attr, 0
     if part == "field" and attr in _FIELD_KINDS:
         return "field", attr, 0
-    if part == "links" and attr in ("length", "c_t", "drag_ratio"):
+    if part == "links" and attr in _PATH_ATTRS["links"]:
         return "links", attr, -1
     for prefix, count, attrs in (
-        ("link", device.n_links, ("length", "c_t", "drag_ratio", "magnetic_moment")),
-        ("joint", device.n_links - 1, tuple(_JOINT_KINDS)),
+        ("link", device.n_links, _PATH_ATTRS["link"]),
+        ("joint", device.n_links - 1, _PATH_ATTRS["joint"]),
     ):
         if part.startswith(prefix) and part[len(prefix) :].isdigit() and attr in attrs:
             i = int(part[len(prefix) :])
             if not 1 <= i <= count:
                 raise ParameterError("parameter", path, f"{prefix}1 .. {prefix}{count}")
             return prefix, attr, i - 1
-    raise ParameterError("parameter", path, valid)
+    raise invalid()
 
 
 # ---------------------------------------------------------------------- reading
@@ -587,9 +634,13 @@ def load_device(source: str | Path) -> Device:
         return parse_device(text, f"preset {source}")
     path = Path(source)
     if not path.is_file():
+        names = preset_names()
+        why = "not a file" if path.exists() else "no such file"
+        hint = did_you_mean(text_source, names)
         raise ParameterError(
-            "device", text_source, f"a device file or a preset ({', '.join(preset_names())})"
-        )
+            "device", text_source, f"a device file or a preset name ({', '.join(names)})",
+            f"{why}: {path}" + (f"; {hint}" if hint else ""),
+        )  # fmt: skip
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -605,6 +656,7 @@ __all__ = [
     "Joint",
     "Link",
     "load_device",
+    "parameter_paths",
     "parameter_unit",
     "parse_device",
     "preset_names",

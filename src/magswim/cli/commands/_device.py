@@ -8,7 +8,14 @@ import math
 import numpy as np
 
 from magswim.errors import ParameterError
-from magswim.parameters.device import Device, load_device, parameter_unit, preset_names
+from magswim.parameters.device import (
+    Device,
+    did_you_mean,
+    load_device,
+    parameter_paths,
+    parameter_unit,
+    preset_names,
+)
 from magswim.parameters.quantities import to_si
 
 #: Most frequencies a range may ask for (a curve or a fit grid, not a sweep).
@@ -81,11 +88,37 @@ def frequency_range(text: str, flag: str = "--frequency") -> np.ndarray:
     return value_range(text, flag, lambda v: frequency_value(v, flag), positive=True)
 
 
-def parameter_list(text: str, flag: str) -> list[str]:
+def parameter_list(
+    text: str, flag: str, device: Device | None = None, extra: tuple[str, ...] = ()
+) -> list[str]:
+    """Comma-separated parameter paths; with ``device``, each checked against the device's
+    paths (and ``extra``, e.g. ``frequency``): a misspelt one is refused with the valid names
+    and "did you mean ...?"."""
     names = [n.strip() for n in (text or "").split(",") if n.strip()]
     if not names:
         raise ParameterError(flag, text, "comma-separated parameter paths, e.g. joint1.stiffness")
+    if device is not None:
+        valid = [p for p in parameter_paths(device) if p != "field.frequency"] + list(extra)
+        for n in names:
+            if n not in valid:
+                raise ParameterError(
+                    flag, n, f"a parameter path of the device ({', '.join(valid)})",
+                    did_you_mean(n, valid),
+                )  # fmt: skip
+        seen = [n for i, n in enumerate(names) if n in names[:i]]
+        if seen:
+            raise ParameterError(flag, seen[0], "each parameter path once")
     return names
+
+
+def parameter_help(what: str, extra: tuple[str, ...] = ()) -> str:
+    """Help of ``--vary``/``--free``: the valid parameter paths (and ``extra``)."""
+    first = f"{' and '.join(extra)} and parameter paths" if extra else "parameter paths"
+    return (
+        f"{what}, comma-separated: {first} linkN.length|c_t|drag_ratio|magnetic_moment, "
+        "links.length|c_t|drag_ratio (every link), jointN.stiffness (k_tilde|l0|b of a spring "
+        "joint), field.b_x|b_y, fluid.viscosity (N from 1, link1 the rear link)"
+    )
 
 
 def si_value(path: str, text: str, flag: str) -> float:

@@ -10,6 +10,7 @@ from magswim.cli.commands._device import (
     bounds_from,
     device_from_args,
     frequency_value,
+    parameter_help,
     parameter_list,
     tolerances_from,
 )
@@ -44,10 +45,7 @@ def register(parser: argparse.ArgumentParser) -> None:
         "--vary",
         required=True,
         metavar="NAMES",
-        help="parameters to optimise, comma-separated: frequency and parameter paths "
-        "linkN.length|c_t|drag_ratio|magnetic_moment, links.length|c_t|drag_ratio (every link), "
-        "jointN.stiffness (k_tilde|l0|b of a spring joint), field.b_x|b_y, fluid.viscosity "
-        "(N from 1, link1 the rear link)",
+        help=parameter_help("parameters to optimise", ("frequency",)),
     )
     parser.add_argument("--bounds", nargs="+", metavar="NAME=LO:HI", help="search bounds")
     parser.add_argument("--max-frequency", metavar="F", help="highest field frequency [Hz]")
@@ -70,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     from magswim.design.device_design import design_device
 
     device = device_from_args(args)
-    vary = parameter_list(args.vary, "--vary")
+    vary = parameter_list(args.vary, "--vary", device, ("frequency",))
     bounds = bounds_from(args.bounds)
     fmax = (
         None

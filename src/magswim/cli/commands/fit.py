@@ -5,7 +5,12 @@ from __future__ import annotations
 import argparse
 
 from magswim.cli.commands._common import print_json
-from magswim.cli.commands._device import add_device_argument, device_from_args, parameter_list
+from magswim.cli.commands._device import (
+    add_device_argument,
+    device_from_args,
+    parameter_help,
+    parameter_list,
+)
 from magswim.cli.commands._output import SOLVED_DIGITS
 
 NAME = "fit"
@@ -31,7 +36,9 @@ examples:
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("data", metavar="DATA.csv", help="measured speeds (see above)")
     add_device_argument(parser)
-    parser.add_argument("--free", required=True, metavar="NAMES", help="parameters to fit")
+    parser.add_argument(
+        "--free", required=True, metavar="NAMES", help=parameter_help("parameters to fit")
+    )
     parser.add_argument(
         "--no-profile",
         action="store_true",
@@ -54,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
 
     device = device_from_args(args)
     data = read_speed_csv(args.data)
-    free = parameter_list(args.free, "--free")
+    free = parameter_list(args.free, "--free", device)
     out = None if args.out is None else check.output_path("--out", args.out, directory=True)
     res = fit_device(device, data, free, profile=not args.no_profile)
     files = []
