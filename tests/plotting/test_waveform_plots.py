@@ -35,6 +35,12 @@ def test_waveform_figure_is_in_mT(setup):
     assert np.max(sinus.get_ydata()) == pytest.approx(4.0, rel=1e-4)  # 401 phases: peak sampled
     limit = [ln for ln in ax.get_lines() if ln.get_label() == "peak limit"][0]
     assert limit.get_ydata()[0] == pytest.approx(4.0, rel=1e-12)
+    # limits within 10 % of the data's range, the legend below the axes (over no curve)
+    ys = np.concatenate([np.asarray(ln.get_ydata(), float) for ln in ax.get_lines()])
+    lo, hi = ax.get_ylim()
+    assert lo <= ys.min() and hi >= ys.max() and (hi - lo) <= 1.1 * (ys.max() - ys.min())
+    legend = fig.legends[0].get_window_extent(fig.canvas.get_renderer())
+    assert legend.y1 <= ax.get_window_extent().y0
 
 
 def test_gait_figure_x_in_um(setup):
