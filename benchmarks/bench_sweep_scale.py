@@ -29,10 +29,10 @@ from pathlib import Path
 
 import numpy as np
 
-from magswim.sweeps import executors as ex
 from magswim.sweeps import run as run_mod
 from magswim.sweeps import store as store_mod
 from magswim.sweeps import sweep
+from magswim.sweeps import tasks as ex
 
 _solve = ex.solve_chunk
 
@@ -82,11 +82,11 @@ class WriteTimer:
             timer.chunks += 1
 
         def add_summary(tally, summary):  # noqa: ANN001, ANN202
-            timer.compute += float(summary["_seconds"])
+            timer.compute += float(summary.get("_seconds", 0.0))  # 0: a chunk of this process
             timer._add_summary(tally, summary)
 
-        self._add_summary = run_mod._Tally.add_summary
-        run_mod._Tally.add_summary = add_summary
+        self._add_summary = run_mod.Tally.add_summary
+        run_mod.Tally.add_summary = add_summary
         store_mod.Store.write = write
         ex.solve_chunk = timed_solve_chunk
         ex.solve_and_write_chunk = timed_solve_and_write
@@ -97,7 +97,7 @@ class WriteTimer:
     def __exit__(self, *exc: object) -> None:
         store_mod.Store.write = self._write
         store_mod.Store.commit = self._commit
-        run_mod._Tally.add_summary = self._add_summary
+        run_mod.Tally.add_summary = self._add_summary
         ex.solve_chunk = _solve
         ex.solve_and_write_chunk = _solve_write
 

@@ -129,3 +129,21 @@ def test_json_carries_the_notes_and_keeps_stderr_empty(tmp_path, capsys):
     captured = capsys.readouterr()
     assert captured.err == ""
     assert "capped" in json.loads(captured.out)["notes"][0]
+
+
+def test_a_netcdf_sweep_imports_neither_zarr_nor_xarray_nor_dask(tmp_path):
+    """What made ``magswim sweep ... --out x.nc`` 2.1x the library (issue 27): xarray and Dask
+    for the export, Zarr for a store a short sweep never needs. A real process (imports)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from magswim.cli.main import main; "
+        f"rc = main(['sweep', '--alpha', '1,5', '--omega', '0.5,1', '--out', r'{tmp_path}/s.nc',"
+        " '--no-progress']); "
+        "print(rc, *(m in sys.modules for m in ('zarr', 'xarray', 'dask')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, timeout=120).stdout.split()  # fmt: skip
+    assert out[-4:] == ["0", "False", "False", "False"], out
+    assert open_sweep(tmp_path / "s.nc")["done"].sum() == 4

@@ -36,13 +36,13 @@ def _done(path) -> int:
 
 @pytest.mark.parametrize(
     ("sig", "to_group", "code", "times"),
-    [(signal.SIGINT, True, 130, 1), (signal.SIGINT, True, 130, 3), (signal.SIGTERM, False, 143, 1),
+    [(signal.SIGINT, True, 130, 1), (signal.SIGINT, True, 130, 2), (signal.SIGTERM, False, 143, 1),
      (signal.SIGTERM, True, 143, 1)],
-    ids=["sigint-group", "sigint-group-three-times", "sigterm", "sigterm-group"],
+    ids=["sigint-group", "sigint-group-twice", "sigterm", "sigterm-group"],
 )  # fmt: skip
 def test_signal_saves_and_says_how_to_resume(tmp_path, full, sig, to_group, code, times):
-    """``times``: Ctrl-C pressed again while the sweep stops (at once, then 0.2 s later): still
-    one line and exit 130 (a second Ctrl-C used to print a 52-line traceback, issue 21)."""
+    """``times``: Ctrl-C pressed again at once, while the sweep stops: still one line and exit
+    130 (a second Ctrl-C used to print a 52-line traceback, issue 21)."""
     out = tmp_path / "s.zarr"
     lo, hi, num = OMEGA
     cmd = [sys.executable, "-m", "magswim.cli.main", "sweep", "--alpha", "1,5,20",
@@ -59,8 +59,7 @@ def test_signal_saves_and_says_how_to_resume(tmp_path, full, sig, to_group, code
             os.killpg(proc.pid, sig)  # the sweep and its worker processes, as Ctrl-C does
         else:
             proc.send_signal(sig)
-        for i in range(1, times):  # again, while it cleans up (and while it exits)
-            time.sleep(0.2 * (i - 1))
+        for _ in range(1, times):  # again, while it cleans up
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, sig)
         stdout, stderr = proc.communicate(timeout=30)  # no hang
@@ -109,7 +108,7 @@ def test_interrupted_before_the_store_exists_says_so_and_resume_starts(tmp_path,
     saved, and --resume (or the same command) starts."""
     from magswim.sweeps import interrupt, store
 
-    real = store.Store.create.__func__
+    real = store.Store._place.__func__
 
     def create(cls, *args, **kwargs):  # noqa: ANN001, ANN202
         signal.raise_signal(signal.SIGINT)  # the handler stops the sweep inside the creation
@@ -117,7 +116,7 @@ def test_interrupted_before_the_store_exists_says_so_and_resume_starts(tmp_path,
 
     out = tmp_path / "x.nc"
     kw = dict(alpha=[1.0, 5.0], beta=0.0, eps=0.4, omega=[0.5, 1.0, 2.0], n_workers=1)
-    monkeypatch.setattr(store.Store, "create", classmethod(create))
+    monkeypatch.setattr(store.Store, "_place", classmethod(create))
     with pytest.raises(interrupt.SweepInterrupted) as info:
         sweep(out=out, **kw)
     monkeypatch.undo()

@@ -142,3 +142,65 @@ def test_errors(tmp_path):
         sweep(alpha=5.0, omega=[-1.0])
     with pytest.raises(ParameterError, match="out"):
         sweep(alpha=5.0, omega=1.0, out=tmp_path / "missing" / "x.nc")
+
+
+NC_KW = dict(alpha=[1.0, 5.0, 20.0], beta=0.0, eps=0.4, omega=[0.5, 1.0, 2.0], chunk_size=3,
+             n_workers=1)  # fmt: skip
+
+
+def _count_writes(monkeypatch) -> list[int]:
+    from magswim.sweeps import store
+
+    written: list[int] = []
+    real = store.Store.write
+
+    def write(self, k, values):  # noqa: ANN001, ANN202
+        written.append(k)
+        return real(self, k, values)
+
+    monkeypatch.setattr(store.Store, "write", write)
+    return written
+
+
+def test_a_short_netcdf_sweep_writes_no_store_chunk(tmp_path, monkeypatch):
+    written = _count_writes(monkeypatch)
+    ds = sweep(out=tmp_path / "s.nc", **NC_KW)
+    assert written == []  # shorter than CHECKPOINT_S: the NetCDF file only
+    np.testing.assert_array_equal(ds["X"].values, sweep(**NC_KW)["X"].values)
+    assert [p.name for p in tmp_path.iterdir()] == ["s.nc"]
+
+
+def test_a_netcdf_sweep_saves_its_chunks_after_the_checkpoint(tmp_path, monkeypatch):
+    from magswim.sweeps import run
+
+    monkeypatch.setattr(run, "CHECKPOINT_S", 0.0)  # from the first chunk on
+    written = _count_writes(monkeypatch)
+    ds = sweep(out=tmp_path / "s.nc", **NC_KW)
+    assert sorted(written) == [0, 1, 2]
+    np.testing.assert_array_equal(ds["X"].values, sweep(**NC_KW)["X"].values)
+
+
+def test_an_interrupted_netcdf_sweep_saves_what_it_computed(tmp_path, monkeypatch):
+    import signal
+
+    from magswim.sweeps import tasks
+    from magswim.sweeps.interrupt import SweepInterrupted
+
+    real = tasks.solve_chunk
+
+    def solve(grid, k, options):  # noqa: ANN001, ANN202
+        if k == 2:
+            signal.raise_signal(signal.SIGINT)  # Ctrl-C while the third chunk is solved
+        return real(grid, k, options)
+
+    monkeypatch.setattr(tasks, "solve_chunk", solve)
+    out = tmp_path / "s.nc"
+    with pytest.raises(SweepInterrupted) as info:
+        sweep(out=out, **NC_KW)
+    monkeypatch.undo()
+    store = tmp_path / "s.nc.zarr"
+    assert info.value.where == str(store) and "6 of 9 points saved" in str(info.value)
+    assert int(open_sweep(store)["done"].sum()) == 6  # the two chunks of the NetCDF file only
+    resumed = sweep(out=out, resume=True, **NC_KW)
+    assert resumed.attrs["points_computed"] == 3
+    np.testing.assert_array_equal(resumed["X"].values, sweep(**NC_KW)["X"].values)

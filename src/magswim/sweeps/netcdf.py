@@ -60,6 +60,11 @@ class NetcdfFile:
         for name, var in self.vars.items():
             var[region] = values[name]
 
+    def read(self, k: int) -> dict[str, np.ndarray]:
+        """The values of chunk ``k`` written so far (every variable, its stored dtype)."""
+        region = self.grid.chunk(k).region
+        return {name: np.asarray(var[region]) for name, var in self.vars.items()}
+
     def finish(self) -> Path:
         """Close the file, sync it to disk and rename it to ``out`` (atomically)."""
         self.file.close()
@@ -98,6 +103,8 @@ def export(store: str | Path, out: str | Path, *, overwrite: bool = False) -> Pa
         raise ParameterError("OUT", str(out), "a new file (it exists: pass --overwrite)")
     s = Store.open(store)
     try:
+        if s.claimed:
+            raise ParameterError("STORE", str(store), "a finished sweep", "nothing saved in it")
         nc = NetcdfFile(out, s.grid, s.attrs)
         try:
             good, corrupt = s.verify(on_chunk=nc.write)

@@ -47,6 +47,14 @@ if TYPE_CHECKING:
 
 __all__ = ["SweepInterrupted", "SweepRequest", "SweepResult", "run_sweep", "sweep"]
 
+#: Seconds a NetCDF sweep runs before its working store gets its arrays and the chunks done so
+#: far (then every chunk as it comes). Zarr (import, 20 arrays, 14 files a chunk) cost 1.1 s of
+#: CPU on the 200 x 200 grid, 40 % of its compute, so a sweep shorter than this never imports
+#: it: its chunks go to the NetCDF file only. SIGINT, SIGTERM or a lost cluster save them into
+#: the store first; a SIGKILL within these seconds loses them (the store holds nothing yet, and
+#: ``--resume`` starts afresh).
+CHECKPOINT_S = 30.0
+
 
 class Tally:
     """Points done, their status codes and the range of ``X_norm``, counted chunk by chunk
@@ -195,6 +203,8 @@ class _Run:
         self.computed = 0
         self.recomputed: list[int] = []
         self.by_workers: list[int] = []  # chunks the workers wrote (write_on_workers)
+        self.pending: list[int] = []  # chunks in the NetCDF file only (a claimed store)
+        self.started = time.perf_counter()
         self.store: Store | MemoryResult | None = None
         self.nc: NetcdfFile | None = None
         self.sig: Signals | None = None
@@ -231,11 +241,13 @@ class _Run:
                     self.bar.close()
         except Stop:
             runner.abort()
+            self._save_pending()
             self._discard()
             raise SweepInterrupted(sig.signum or 2, self.tally.done, self.grid.size,
                                    self.target.saved_in(), self._out()) from None  # fmt: skip
         except ex.ClusterLostError as exc:
             runner.abort()
+            self._save_pending()
             self._discard()
             where = self.target.saved_in() or "memory"
             raise ex.ClusterLostError(
@@ -254,7 +266,9 @@ class _Run:
 
     def _open(self) -> np.ndarray:
         """Open what the sweep fills (and its NetCDF file); the chunks left to compute."""
-        self.store = self.target.open(self.grid, self.plan.sid, self.plan.options, self.say)
+        claim = not self.req.write_on_workers  # workers write into the store: it must exist
+        self.store = self.target.open(self.grid, self.plan.sid, self.plan.options, self.say,
+                                      claim=claim)  # fmt: skip
         if not isinstance(self.store, Store):
             return np.arange(self.grid.n_chunks)
         self.grid = self.store.grid  # a resumed store keeps its chunking
@@ -282,14 +296,29 @@ class _Run:
                 self.by_workers.append(k)
                 n = int(values["done"])
             else:
-                store.write(k, values)  # type: ignore[union-attr]
                 if self.nc is not None:
                     self.nc.write(k, values)
+                if isinstance(store, Store) and store.claimed:
+                    self.pending.append(k)
+                    if time.perf_counter() - self.started > CHECKPOINT_S:
+                        self._save_pending()
+                else:
+                    store.write(k, values)  # type: ignore[union-attr]
                 self.tally.add(k, values)
                 n = int(values["done"].size)
             self.computed += n
         if self.bar is not None:
             self.bar.update(n)
+
+    def _save_pending(self) -> None:
+        """A claimed store gets its arrays and the chunks so far in the NetCDF file only."""
+        store = self.store
+        if not isinstance(store, Store) or not store.claimed or self.nc is None:
+            return
+        store.materialize()
+        for k in self.pending:
+            store.write(k, self.nc.read(k))
+        self.pending.clear()
 
     def _finish_files(self) -> None:
         """Every chunk is done: the NetCDF file renamed into place and its store removed."""

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import errno
 import fcntl
+import json
 import os
 import shutil
 import stat
@@ -178,28 +179,43 @@ def stale_start(path: Path) -> bool:
 
 
 class Store:
-    """An open, locked sweep store (see the module's description)."""
+    """An open, locked sweep store (see the module's description).
 
-    def __init__(self, path: Path, lock: Lock) -> None:
-        import zarr
+    A store may be *claimed* only (:meth:`claim`): its root metadata (the sweep's identity and
+    the lock) without any array yet, so that a short NetCDF sweep never imports or writes Zarr;
+    :meth:`materialize` adds the arrays. A claimed store holds nothing saved."""
 
+    def __init__(self, path: Path, lock: Lock, grid: Grid | None = None) -> None:
         self.path = path
         self.lock = lock
-        self.root = zarr.open_group(path, mode="r+", zarr_format=3)
-        attrs = dict(self.root.attrs)
+        try:
+            attrs = json.loads((path / LOCK_NAME).read_text())["attributes"]
+        except (OSError, ValueError, KeyError, TypeError):
+            attrs = {}
         if attrs.get("magswim_sweep_version") != FILE_VERSION:
             lock.release()
             raise ParameterError(
                 "out", str(path), f"a magswim sweep store (version {FILE_VERSION})"
             )
         self.attrs = attrs
-        axes = str(attrs["axes"]).split()
-        coords = {a: np.asarray(self.root[a][:], dtype=float) for a in axes}
-        self.grid = Grid(str(attrs["mode"]), coords, int(attrs["chunk_size"]))
+        self.grid = grid  # of a claimed store: the grid it is for (None when reopened)
+        self.claimed = not (path / "chunk_checksum" / "zarr.json").is_file()
+        if not self.claimed:
+            self._attach()
+
+    def _attach(self) -> None:
+        """Open the store's arrays (Zarr is imported here, not before)."""
+        import zarr
+
+        root = zarr.open_group(self.path, mode="r+", zarr_format=3)
+        axes = str(self.attrs["axes"]).split()
+        coords = {a: np.asarray(root[a][:], dtype=float) for a in axes}
+        self.grid = Grid(str(self.attrs["mode"]), coords, int(self.attrs["chunk_size"]))
         self.specs = variable_specs(self.grid.mode)
         self.names = list(self.specs)
-        self.arrays = {name: self.root[name] for name in self.names}
-        self.checksums = self.root["chunk_checksum"]
+        self.arrays = {name: root[name] for name in self.names}
+        self.checksums = root["chunk_checksum"]
+        self.claimed = False
 
     # -- creation -----------------------------------------------------------------------------
     @classmethod
@@ -216,8 +232,37 @@ class Store:
         """A new store at ``path``, built beside it and renamed into place. With ``replace``,
         an existing store (or empty directory) there is replaced (after taking its lock).
         ``keys`` names the chunk key encoding (:data:`CHUNK_KEYS`)."""
-        import zarr
+        attrs = dataset_attrs(grid, sweep_id, options)
+        return cls._place(path, attrs, replace, lambda tmp: _create_arrays(tmp, grid, keys))
 
+    @classmethod
+    def claim(
+        cls,
+        path: Path,
+        grid: Grid,
+        sweep_id: str,
+        options: Mapping[str, object],
+        *,
+        replace: bool = False,
+    ) -> Store:
+        """A claimed store at ``path`` (its root metadata only, locked), for ``grid``; its
+        arrays come with :meth:`materialize` (flat chunk keys: a NetCDF sweep's working
+        store)."""
+        store = cls._place(path, dataset_attrs(grid, sweep_id, options), replace, None)
+        store.grid = grid
+        return store
+
+    def materialize(self) -> None:
+        """Add the arrays to a claimed store (every chunk not yet written)."""
+        if self.claimed:
+            _create_arrays(self.path, self.grid, "flat")  # type: ignore[arg-type]
+            self._attach()
+
+    @classmethod
+    def _place(cls, path: Path, attrs: dict, replace: bool, build) -> Store:  # noqa: ANN001
+        """Build the store in a temporary directory beside ``path`` (its root metadata, then
+        ``build(tmp)``), lock it and rename it into place (replacing an old one with
+        ``replace``, after taking its lock)."""
         old_lock = None
         if replace and _kind(path) == "dir":
             if any(path.iterdir()) and not is_store(path):
@@ -231,57 +276,12 @@ class Store:
         tmp.mkdir()
         lock = None
         try:
-            root = zarr.open_group(
-                tmp, mode="w-", zarr_format=3, attributes=dataset_attrs(grid, sweep_id, options)
-            )
-            for a in grid.axes:
-                values = grid.coords[a]
-                arr = root.create_array(
-                    a,
-                    shape=values.shape,
-                    chunks=(min(values.size, 1 << 20),),
-                    dtype="f8",
-                    fill_value=np.nan,
-                    dimension_names=[a],
-                    attributes=axis_attrs(grid.mode, a),
-                )
-                arr[:] = values
-            for name, (dt, fill, attrs) in variable_specs(grid.mode).items():
-                root.create_array(
-                    name,
-                    shape=grid.shape,
-                    chunks=grid.chunks_shape,
-                    dtype=dt,
-                    fill_value=fill,
-                    dimension_names=list(grid.axes),
-                    attributes=_json_attrs(attrs),
-                    chunk_key_encoding=CHUNK_KEYS[keys],
-                )
-            root.create_array(
-                "chunk_checksum",
-                shape=(grid.n_chunks,),
-                chunks=(min(grid.n_chunks, CHECKSUM_BLOCK),),
-                dtype="u8",
-                fill_value=0,
-                dimension_names=["chunk"],
-                attributes={"long_name": "BLAKE2b-64 checksum of each chunk (0: not written)"},
-                chunk_key_encoding=CHUNK_KEYS[keys],
-            )
-            lock = Lock(tmp / LOCK_NAME, what=str(path))  # after the arrays: root metadata final
-            trash = None
-            if replace and _kind(path) == "dir":
-                trash = path.parent / f".{path.name}.old-{os.getpid()}"
-                os.rename(path, trash)
-            try:
-                os.rename(tmp, path)
-            except OSError as exc:
-                if exc.errno in (errno.ENOTEMPTY, errno.EEXIST):
-                    raise ParameterError(
-                        "out", str(path), "a new store", "another sweep created it meanwhile"
-                    ) from None
-                raise
-            if trash is not None:
-                shutil.rmtree(trash, ignore_errors=True)
+            root = {"attributes": attrs, "zarr_format": 3, "node_type": "group"}
+            (tmp / LOCK_NAME).write_text(json.dumps(root, indent=2))  # what Zarr writes
+            if build is not None:
+                build(tmp)
+            lock = Lock(tmp / LOCK_NAME, what=str(path))  # the root metadata is final
+            _rename_into_place(tmp, path, replace)
         except BaseException:
             if lock is not None:
                 lock.release()
@@ -417,6 +417,64 @@ def write_on_worker(path: str, grid: Grid, k: int, values: Mapping[str, np.ndarr
     write_region(arrays, names[:-1], region, values)
     write_region(arrays, names[-1:], region, values)  # done last: the chunk is finished
     return checksum(values, names)
+
+
+def _create_arrays(root_path: Path, grid: Grid, keys: str) -> None:
+    """Every array of a store of ``grid`` in the group at ``root_path``: the axes (with their
+    values), the variables (fill values) and ``chunk_checksum`` (zeros)."""
+    import zarr
+
+    root = zarr.open_group(root_path, mode="r+", zarr_format=3)
+    for a in grid.axes:
+        values = grid.coords[a]
+        arr = root.create_array(
+            a,
+            shape=values.shape,
+            chunks=(min(values.size, 1 << 20),),
+            dtype="f8",
+            fill_value=np.nan,
+            dimension_names=[a],
+            attributes=axis_attrs(grid.mode, a),
+        )
+        arr[:] = values
+    for name, (dt, fill, attrs) in variable_specs(grid.mode).items():
+        root.create_array(
+            name,
+            shape=grid.shape,
+            chunks=grid.chunks_shape,
+            dtype=dt,
+            fill_value=fill,
+            dimension_names=list(grid.axes),
+            attributes=_json_attrs(attrs),
+            chunk_key_encoding=CHUNK_KEYS[keys],
+        )
+    root.create_array(
+        "chunk_checksum",
+        shape=(grid.n_chunks,),
+        chunks=(min(grid.n_chunks, CHECKSUM_BLOCK),),
+        dtype="u8",
+        fill_value=0,
+        dimension_names=["chunk"],
+        attributes={"long_name": "BLAKE2b-64 checksum of each chunk (0: not written)"},
+        chunk_key_encoding=CHUNK_KEYS[keys],
+    )
+
+
+def _rename_into_place(tmp: Path, path: Path, replace: bool) -> None:
+    trash = None
+    if replace and _kind(path) == "dir":
+        trash = path.parent / f".{path.name}.old-{os.getpid()}"
+        os.rename(path, trash)
+    try:
+        os.rename(tmp, path)
+    except OSError as exc:
+        if exc.errno in (errno.ENOTEMPTY, errno.EEXIST):
+            raise ParameterError(
+                "out", str(path), "a new store", "another sweep created it meanwhile"
+            ) from None
+        raise
+    if trash is not None:
+        shutil.rmtree(trash, ignore_errors=True)
 
 
 def _json_attrs(attrs: Mapping[str, object]) -> dict[str, object]:

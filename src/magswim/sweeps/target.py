@@ -76,9 +76,12 @@ class Target:
         return str(self.store) if self.store is not None and is_store(self.store) else None
 
     def open(
-        self, grid: Grid, sid: str, options: dict, say: Callable[[str], None]
+        self, grid: Grid, sid: str, options: dict, say: Callable[[str], None], *, claim: bool
     ) -> Store | MemoryResult:
-        """The store to fill, locked (created, replaced or opened to resume)."""
+        """The store to fill, locked (created, replaced or opened to resume); with ``claim``
+        (a NetCDF sweep whose chunks come back to this process), a new working store is only
+        claimed (:meth:`~magswim.sweeps.store.Store.claim`), and a claimed one found on resume
+        (nothing saved) is taken over."""
         if self.store is None:
             return MemoryResult(grid, sid, options)
         clean_stale(self.store)
@@ -94,10 +97,19 @@ class Target:
                     "a file of the same sweep to resume (same grid and solver options)",
                     "it holds another sweep; use another --out or drop --resume",
                 )
+            if s.claimed and claim:  # killed before anything was saved: start in it
+                say(f"nothing was saved in {self.out} yet: starting")
+                s.grid = grid
+                return s
             self.resumed = True
+            if s.claimed:
+                s.grid = grid
+                s.materialize()
             return s
         if self.resume:
             say(f"nothing was saved in {self.out} yet: starting")
+        if self.nc is not None and claim:
+            return Store.claim(self.store, grid, sid, options, replace=self.overwrite)
         # the working store of a NetCDF file is removed once the file is written: flat keys
         keys = "flat" if self.nc is not None else "nested"
         return Store.create(self.store, grid, sid, options, replace=self.overwrite, keys=keys)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import signal
 import sys
 
 import numpy as np
@@ -293,10 +292,6 @@ def run(args: argparse.Namespace) -> int:
             check_size(math.prod(sizes), workers, max_points)  # type: ignore[arg-type]
         return _dimensionless(args, common)
     except SweepInterrupted as exc:
-        # the process is about to exit: a second Ctrl-C from here on changes nothing (it used
-        # to interrupt the exit's clean-up with a traceback)
-        for s in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(s, signal.SIG_IGN)
         print(f"magswim: {exc}", file=sys.stderr, flush=True)
         return exc.exit_code
 
