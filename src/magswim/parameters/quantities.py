@@ -41,6 +41,10 @@ SI_UNITS: dict[str, str] = {
 }
 
 
+#: Version of the layout of magswim's JSON output (keys and their units, docs/output.md); it
+#: changes when a key changes name or unit.
+OUTPUT_SCHEMA_VERSION = 2
+
 #: Key suffix of each SI unit in the JSON and CSV output (docs/output.md); a dimensionless
 #: parameter (a ratio such as ``drag_ratio = c_n/c_t``) takes ``ratio``.
 KEY_SUFFIXES: dict[str, str] = {

@@ -7,6 +7,7 @@ import re
 
 import pytest
 
+from magswim.cli.commands._output import SCHEMA_VERSION, violations
 from magswim.cli.main import main
 from magswim.paper import numbers as pn
 from magswim.paper import report
@@ -34,6 +35,9 @@ def test_every_artefact_exists(run):
     out = res.out
     for name in ("report.md", "report.html", "steps.json"):
         assert (out / name).stat().st_size > 0
+    steps = json.loads((out / "steps.json").read_text())  # the output convention, docs/output.md
+    assert steps["command"] == "reproduce" and violations(steps) == []
+    assert [s["key"] for s in steps["steps"]] == [s.key for s in res.steps]
     for step in res.steps:
         for p in step.files:
             assert p.exists() and p.stat().st_size > 0, p
@@ -60,7 +64,9 @@ def test_every_artefact_exists(run):
 
 def test_table_of_paper_numbers_is_complete(run):
     res, _ = run
-    rows = json.loads((res.out / "paper_numbers.json").read_text())
+    doc = json.loads((res.out / "paper_numbers.json").read_text())
+    assert violations(doc) == [] and doc["schema_version"] == SCHEMA_VERSION  # docs/output.md
+    rows = doc["numbers"]
     assert [r["key"] for r in rows] == [n.key for n in pn.load_numbers()]
     for r in rows:
         assert r["status"] in ("agrees", "differs")

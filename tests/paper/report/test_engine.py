@@ -27,7 +27,7 @@ def test_run_step_records_files_time_and_one_progress_line(tmp_path):
         "key": "a",
         "title": "step a",
         "status": "ok",
-        "seconds": res.seconds,
+        "time_s": round(res.seconds, 3),
         "files": ["a.txt"],
         "message": "done",
     }

@@ -24,8 +24,10 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from magswim.parameters.quantities import OUTPUT_SCHEMA_VERSION
+
 #: Version of the JSON layout (keys and their units); bumped when a key changes name or unit.
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = OUTPUT_SCHEMA_VERSION
 
 #: Significant digits of a value computed by a closed form (its rounding error is a few units of
 #: the 16th digit; 12 digits drop it and keep more than any physical input has).
@@ -112,6 +114,10 @@ BARE_SYMBOLS = frozenset({"X", "V", "l", "L", "t_m", "t_k", "b_x", "b_y", "h1", 
                           "frequency", "length"})  # fmt: skip
 #: Tables whose keys are names (grid axes, status labels) and whose values are counts.
 COUNT_TABLES = frozenset({"dims", "points_by_status"})
+#: Lists of the paper's printed numbers (``paper_numbers.json`` of ``magswim reproduce``): each
+#: row's ``value``, ``computed``, ``difference``, ``tolerance`` are in the unit the paper prints
+#: that number in (its ``quantity``), which differs from row to row.
+PRINTED_TABLES = frozenset({"numbers"})
 
 
 class Exact(float):
@@ -211,6 +217,8 @@ def violations(obj: object, path: str = "") -> list[str]:
                         bad.append(where)
                 else:
                     bad += violations(v, where)
+            elif k in PRINTED_TABLES and isinstance(v, list):
+                continue
             elif isinstance(v, list) and any(isinstance(e, dict) for e in v):
                 if not (k in PLAIN_NAMES or key_ok(k)) and any(_has_number(e) for e in v):
                     bad.append(where)

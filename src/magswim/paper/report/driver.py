@@ -16,6 +16,7 @@ from magswim.paper.report import steps as step_registry
 from magswim.paper.report.engine import Context, Step, StepResult, StepStatus, run_step
 from magswim.paper.report.provenance import provenance
 from magswim.paper.report.render import build_markdown, image_widths, markdown_to_html
+from magswim.parameters.quantities import OUTPUT_SCHEMA_VERSION
 
 
 @dataclass
@@ -45,7 +46,8 @@ def write_report(ctx: Context, total: float, command: str) -> tuple[Path, Path]:
     page = ctx.out / "report.html"
     page.write_text(markdown_to_html(text, widths=image_widths(ctx)), encoding="utf-8")
     steps = [r.as_dict(ctx.out) for r in ctx.results.values()]
-    (ctx.out / "steps.json").write_text(json.dumps(steps, indent=2), encoding="utf-8")
+    doc = {"schema_version": OUTPUT_SCHEMA_VERSION, "command": "reproduce", "steps": steps}
+    (ctx.out / "steps.json").write_text(json.dumps(doc, indent=2), encoding="utf-8")
     return md, page
 
 

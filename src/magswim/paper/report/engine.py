@@ -49,7 +49,7 @@ class StepResult:
             "key": self.key,
             "title": self.title,
             "status": str(self.status),
-            "seconds": self.seconds,
+            "time_s": round(self.seconds, 3),
             "files": [relative(p, base) for p in self.files],
             "message": self.message,
         }

@@ -17,6 +17,7 @@ from magswim.paper import mathtext
 from magswim.paper.report import claims
 from magswim.paper.report.engine import Context, Step, StepResult
 from magswim.paper.report.registry import FIGURES, FigureSpec
+from magswim.parameters.quantities import OUTPUT_SCHEMA_VERSION
 
 
 def figure_step(spec: FigureSpec) -> Callable[[Context, StepResult], None]:
@@ -155,7 +156,9 @@ def numbers(ctx: Context, res: StepResult) -> None:
     path_csv = ctx.out / "paper_numbers.csv"
     path_csv.write_text(to_csv(rows), encoding="utf-8")
     path_json = ctx.out / "paper_numbers.json"
-    path_json.write_text(json.dumps([r.as_dict() for r in rows], indent=2), encoding="utf-8")
+    doc = {"schema_version": OUTPUT_SCHEMA_VERSION, "command": "reproduce",
+           "numbers": [r.as_dict() for r in rows]}  # fmt: skip
+    path_json.write_text(json.dumps(doc, indent=2), encoding="utf-8")
     res.files = [md, path_csv, path_json]
     counts = {str(v): sum(r.status is v for r in rows) for v in Verdict}
     res.data = {"markdown": to_markdown(rows), "counts": counts}
