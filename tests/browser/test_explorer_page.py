@@ -179,6 +179,10 @@ def test_invalid_value_shows_message_and_the_server_keeps_serving(page) -> None:
     # the example device is alpha = 6, beta = 0.2 (docs/units.md): the map's point is there
     mp = bokeh_data(page, "magswim-map-point")
     assert (mp["alpha"][0], mp["beta"][0]) == pytest.approx((6.0, 0.2), rel=1e-9)
+    # in physical units the curve's point is the frequency in Hz and the speed in um/s
+    cp = bokeh_data(page, "magswim-curve-point")
+    assert cp["x"][0] == pytest.approx(14.6, rel=1e-12)
+    assert cp["y"][0] == pytest.approx(expected["V_m_per_s"] * 1e6, rel=1e-5)
 
 
 def test_screenshot_is_not_blank(page, tmp_path) -> None:  # noqa: ANN001
