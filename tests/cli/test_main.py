@@ -11,6 +11,7 @@ never killed by the signal (return code ``-signum``) or with a traceback.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import signal
@@ -106,15 +107,19 @@ def test_a_signal_at_any_moment_gives_one_line(tmp_path, sig, delay):
         assert code == 128 + sig, (code, out, err, t_handler)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
-def test_a_signal_while_the_command_computes(tmp_path, sig):
+@pytest.mark.parametrize(
+    ("sig", "times"), [(signal.SIGTERM, 1), (signal.SIGINT, 1), (signal.SIGINT, 3)]
+)
+def test_a_signal_while_the_command_computes(tmp_path, sig, times):
     # everything imported first (READY), so the signal lands in the computation itself: the
-    # command's own clean-up runs (an exception, not os._exit) and the same one line comes
+    # command's own clean-up runs (an exception, not os._exit) and the same one line comes;
+    # a signal again while it stops and exits (Ctrl-C pressed three times) adds nothing
     code = (
         "import sys; from magswim.cli.main import build_parser, main; "
         f"build_parser({LONG_SIMULATE[0]!r}); import magswim.solvers.integrate; "
         "print('READY', flush=True); "
-        f"sys.exit(main({[*LONG_SIMULATE, '--out', str(tmp_path / 'a')]!r}))"
+        f"sys.argv = {['magswim', *LONG_SIMULATE, '--out', str(tmp_path / 'a')]!r}; "
+        "sys.exit(main())"  # as the console script: argv from sys.argv
     )
     proc = subprocess.Popen([PY, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)  # fmt: skip
@@ -122,6 +127,10 @@ def test_a_signal_while_the_command_computes(tmp_path, sig):
         assert proc.stdout.readline() == "READY\n"
         time.sleep(0.3)
         proc.send_signal(sig)
+        for i in range(1, times):
+            time.sleep(0.1 * (i - 1))
+            with contextlib.suppress(ProcessLookupError):
+                proc.send_signal(sig)
         out, err = proc.communicate(timeout=EXIT_S)
     finally:
         if proc.poll() is None:

@@ -61,7 +61,9 @@ def _exit_at_once(signum: int, _frame: object) -> None:
 
 def _raise(signum: int, _frame: object) -> None:
     """Handler while a command runs: an exception that :func:`main` turns into the exit line,
-    after the command's own ``finally`` blocks (files closed, temporary files removed)."""
+    after the command's own ``finally`` blocks (files closed, temporary files removed); a
+    further signal is ignored from here on, so that it breaks no clean-up and prints nothing."""
+    _set_handlers(signal.SIG_IGN)
     raise Terminated(signum)
 
 
@@ -75,6 +77,18 @@ def _set_handlers(handler: object) -> dict[int, object]:
     except ValueError:  # not the main thread (an embedding application): leave its handlers
         pass
     return old
+
+
+def _set_ours(handler: object) -> None:
+    """Install ``handler`` for each of :data:`SIGNALS` whose handler is still one of ours: one
+    that the command installed for its exit (``sweep`` ignores a second Ctrl-C once it has
+    printed its line) is left alone."""
+    try:
+        for s in SIGNALS:
+            if signal.getsignal(s) in (_raise, _exit_at_once):
+                signal.signal(s, handler)  # type: ignore[arg-type]
+    except ValueError:  # not the main thread
+        pass
 
 
 def _restore(old: dict[int, object]) -> None:
@@ -218,7 +232,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if argv is not None:
             _restore(old)
         else:
-            _set_handlers(_exit_at_once)
+            _set_ours(_exit_at_once)
 
 
 def _main(argv: list[str]) -> int:
@@ -240,7 +254,7 @@ def _main(argv: list[str]) -> int:
             sys.stdout.flush()  # a full disk or closed pipe fails here, inside the handler
             return code
         except KeyboardInterrupt as exc:
-            _set_handlers(_exit_at_once)  # a second signal while this is printed: at once
+            _set_handlers(signal.SIG_IGN)  # the process exits: a further signal changes nothing
             code = int(getattr(exc, "exit_code", 128 + signal.SIGINT))
             _quiet_stdout()
             os.write(2, _interrupted_line(code - 128))
@@ -258,7 +272,7 @@ def _main(argv: list[str]) -> int:
             _error(exc, internal=True)
             return 2
         finally:
-            _set_handlers(_exit_at_once)
+            _set_ours(_exit_at_once)
 
 
 def _stdout_closed() -> bool:
