@@ -50,14 +50,16 @@ def library() -> tuple[float, float, object]:
     return time.perf_counter() - t, time.process_time() - c, orb
 
 
-def command_line(extra: list[str]) -> tuple[float, float, str]:
-    """Wall and CPU seconds (the process and its workers) of the whole ``magswim sweep``."""
+def command_line(extra: list[str], src: str | None = None) -> tuple[float, float, str]:
+    """Wall and CPU seconds (the process and its workers) of the whole ``magswim sweep``; with
+    ``src``, of the magswim whose sources are there (``PYTHONPATH``)."""
     tmp = Path(tempfile.mkdtemp())
     cmd = [sys.executable, "-m", "magswim.cli.main", "sweep", *FLAGS, "--out", str(tmp / "g.nc")]
+    env = None if src is None else dict(os.environ, PYTHONPATH=src)
     try:
         before = os.times()
         t = time.perf_counter()
-        proc = subprocess.run(cmd + extra, capture_output=True, text=True, check=True)
+        proc = subprocess.run(cmd + extra, capture_output=True, text=True, check=True, env=env)
         wall = time.perf_counter() - t
         after = os.times()
     finally:
@@ -73,6 +75,9 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=2, help="library/CLI pairs (default 2)")
     ap.add_argument("--sample", type=int, default=4, help="naive points (default 4)")
     ap.add_argument("--cli-flags", default="", help="extra flags for magswim sweep")
+    ap.add_argument("--baseline-src", default=None, metavar="DIR",
+                    help="also time the CLI of the magswim sources in DIR (e.g. an old commit's "
+                    "src/, from git archive): the before of a change")  # fmt: skip
     args = ap.parse_args()
     print(f"nproc {os.cpu_count()}, {load()} (1 min) at the start")
     ratios, cli_walls, orb = [], [], None
@@ -84,6 +89,10 @@ def main() -> None:
         print(f"pair {i + 1}: library {t_lib:.2f} s wall ({c_lib:.2f} s CPU); magswim sweep "
               f"{t_cli:.2f} s wall ({c_cli:.2f} s CPU, process and workers): ratio "
               f"{t_cli / t_lib:.2f}  [{load()}]")  # fmt: skip
+        if args.baseline_src:
+            t_old, c_old, _ = command_line(args.cli_flags.split(), args.baseline_src)
+            print(f"  baseline CLI ({args.baseline_src}): {t_old:.2f} s wall ({c_old:.2f} s "
+                  f"CPU): ratio to the library {t_old / t_lib:.2f}  [{load()}]")  # fmt: skip
     print(f"  last CLI summary: {out}")
     ok = np.flatnonzero(orb.success.ravel())
     rng = np.random.default_rng(1)

@@ -44,3 +44,26 @@ def test_waveform_shape_divides_by_the_amplitude_of_b_y():
     assert shape["bx_mean"] == 1.0 and shape["by_mean"] == 0.0
     with pytest.raises(ParameterError, match="oscillates"):
         waveform_shape(FourierField(1.0, 2.0, bx_cos=[0.1]))
+
+
+def test_no_sweeps_module_imports_one_above_it():
+    """The import cycle executors <-> storage <-> store is gone (issue 22): the order documented
+    in the package's docstring, lowest first, is the import order."""
+    import ast
+    import re
+    from pathlib import Path
+
+    import magswim.sweeps as pkg
+
+    text = " ".join(pkg.__doc__.split())
+    listed = re.search(r"Modules, lowest first: (.*?); none imports", text).group(1)
+    order = re.findall(r"``(\w+)``", listed)
+    root = Path(pkg.__file__).parent
+    assert sorted(order) == sorted(p.stem for p in root.glob("*.py") if p.stem != "__init__")
+    for i, name in enumerate(order):
+        tree = ast.parse((root / f"{name}.py").read_text())
+        used = {n.module.split(".")[2] for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
+                and (n.module or "").startswith("magswim.sweeps.")}  # fmt: skip
+        used |= {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
+                 and n.module == "magswim.sweeps" for a in n.names}  # fmt: skip
+        assert used <= set(order[:i]), (name, used - set(order[:i]))
