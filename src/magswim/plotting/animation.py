@@ -182,39 +182,7 @@ class _Scene:
         pad = 0.15 * body
         self.lo, self.hi = lo - [pad, pad + 0.35 * body], hi + pad
         with style():
-            ax.set_xlabel(rf"$x$ [{unit_label(length_unit)}]")
-            ax.set_ylabel(rf"$y$ [{unit_label(length_unit)}]")
-            ax.ticklabel_format(useOffset=False, style="plain")
-            colors = [COLORS[2], COLORS[1]] + COLORS[3:]
-            self.links = [
-                ax.plot(
-                    [], [], "-", color=colors[i % len(colors)], lw=6, solid_capstyle="round",
-                    alpha=0.85, zorder=2, label=f"link {i + 1}" + (" (rear)" if i == 0 else ""),
-                )[0]
-                for i in range(data.ends.shape[1])
-            ]  # fmt: skip
-            (self.joints,) = ax.plot(
-                [], [], "o", mfc="white", mec="k", ms=7, zorder=3, label="joint"
-            )
-            # The path is drawn above the links (zorder 4) in black so it stays visible where
-            # it runs along link 1; the current centre is a white-filled marker.
-            (self.trail,) = ax.plot(
-                [], [], "-", color="k", lw=1.2, zorder=4, label="path of link 1's centre"
-            )
-            (self.head,) = ax.plot(
-                [], [], "o", color="k", mfc=COLORS[4], ms=6, zorder=5,
-                label="link 1's centre now",
-            )  # fmt: skip
-            self.quiver = ax.quiver(
-                [0.0], [0.0], [0.0], [0.0], angles="xy", scale_units="xy", scale=1.0,
-                color=COLORS[0], width=0.006, zorder=5, label=r"field $\mathbf{B}(t)$",
-            )  # fmt: skip
-            self.arrow_len = 0.3 * body
-            self.clock = ax.text(
-                0.02, 0.96, "", transform=ax.transAxes, ha="left", va="top", fontsize=11,
-                bbox=dict(boxstyle="round", fc="white", ec="0.6", alpha=0.9), zorder=6,
-            )  # fmt: skip
-            ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+            self._draw_artists(ax, data, body, length_unit)
         self.artists: list[Artist] = [
             *self.links,
             self.joints,
@@ -232,6 +200,41 @@ class _Scene:
         ax.set_aspect("equal", adjustable="box")
         if not self.follow:
             self._set_view(0.5 * (self.lo + self.hi), self.hi - self.lo)
+
+    def _draw_artists(self, ax, data: AnimationData, body: float, length_unit: str) -> None:  # noqa: ANN001
+        """The artists that move (links, joints, path, centre, field arrow, clock), empty, and
+        the axis labels and legend."""
+        ax.set_xlabel(rf"$x$ [{unit_label(length_unit)}]")
+        ax.set_ylabel(rf"$y$ [{unit_label(length_unit)}]")
+        ax.ticklabel_format(useOffset=False, style="plain")
+        colors = [COLORS[2], COLORS[1]] + COLORS[3:]
+        self.links = [
+            ax.plot(
+                [], [], "-", color=colors[i % len(colors)], lw=6, solid_capstyle="round",
+                alpha=0.85, zorder=2, label=f"link {i + 1}" + (" (rear)" if i == 0 else ""),
+            )[0]
+            for i in range(data.ends.shape[1])
+        ]  # fmt: skip
+        (self.joints,) = ax.plot([], [], "o", mfc="white", mec="k", ms=7, zorder=3, label="joint")
+        # The path is drawn above the links (zorder 4) in black so it stays visible where
+        # it runs along link 1; the current centre is a white-filled marker.
+        (self.trail,) = ax.plot(
+            [], [], "-", color="k", lw=1.2, zorder=4, label="path of link 1's centre"
+        )
+        (self.head,) = ax.plot(
+            [], [], "o", color="k", mfc=COLORS[4], ms=6, zorder=5,
+            label="link 1's centre now",
+        )  # fmt: skip
+        self.quiver = ax.quiver(
+            [0.0], [0.0], [0.0], [0.0], angles="xy", scale_units="xy", scale=1.0,
+            color=COLORS[0], width=0.006, zorder=5, label=r"field $\mathbf{B}(t)$",
+        )  # fmt: skip
+        self.arrow_len = 0.3 * body
+        self.clock = ax.text(
+            0.02, 0.96, "", transform=ax.transAxes, ha="left", va="top", fontsize=11,
+            bbox=dict(boxstyle="round", fc="white", ec="0.6", alpha=0.9), zorder=6,
+        )  # fmt: skip
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
 
     def _set_view(self, centre: np.ndarray, size: np.ndarray) -> None:
         """Limits centred on ``centre`` covering ``size`` with equal scales in x and y."""

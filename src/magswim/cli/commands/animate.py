@@ -75,20 +75,17 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.set_defaults(func=run)
 
 
-def run(args: argparse.Namespace) -> int:
+def _check_flags(args: argparse.Namespace) -> None:
+    """Validate the movie flags before any work, naming the command-line flags."""
     from magswim.errors import ParameterError
     from magswim.plotting import animation as anim
 
-    def flag(name: str, check, *values):
-        try:
-            return check(*values)
-        except ParameterError as exc:
-            raise ParameterError(name, exc.value, exc.valid) from None
-
-    # Validate before any work, naming the command-line flags.
     if args.frames_per_period < 2:
         raise ParameterError("--frames-per-period", args.frames_per_period, ">= 2")
-    flag("--periods", anim.frame_count, args.periods, args.frames_per_period)
+    try:
+        anim.frame_count(args.periods, args.frames_per_period)
+    except ParameterError as exc:
+        raise ParameterError("--periods", exc.value, exc.valid) from None
     if args.transient_periods > anim.MAX_TRANSIENT_PERIODS:
         raise ParameterError(
             "--transient-periods", args.transient_periods, f"<= {anim.MAX_TRANSIENT_PERIODS:g}"
@@ -97,6 +94,12 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("--fps", args.fps, "an integer in [1, 100]")
     if not 20 <= args.dpi <= 400:
         raise ParameterError("--dpi", args.dpi, "an integer in [20, 400]")
+
+
+def run(args: argparse.Namespace) -> int:
+    from magswim.plotting import animation as anim
+
+    _check_flags(args)
     prob = problem_from_args(args)
     length_unit, time_unit = "l", "t_m"
     if prob.mode != "dimensionless":

@@ -112,18 +112,26 @@ def _frequency_value(text: str, flag: str, device, t_m: float) -> float:  # noqa
     return 2 * math.pi * frequency_value(text, flag) * t_m
 
 
-def run(args: argparse.Namespace) -> int:
+def _device_of(args: argparse.Namespace):  # noqa: ANN202
+    """The ``--device`` (or ``None`` with ``--alpha --beta``), the pair checked."""
     from magswim.errors import ParameterError
 
-    device = None
     if args.device is not None:
         if args.alpha is not None or args.beta is not None:
             raise ParameterError("--alpha/--beta", (args.alpha, args.beta), "not with --device")
         from magswim.parameters.device import load_device
 
-        device = load_device(args.device)
-    elif args.alpha is None or args.beta is None:
+        return load_device(args.device)
+    if args.alpha is None or args.beta is None:
         raise ParameterError("--alpha, --beta", (args.alpha, args.beta), "both given, or --device")
+    return None
+
+
+def _limits(args: argparse.Namespace, device) -> tuple[str, float, float | None]:  # noqa: ANN001
+    """``constraint``, ``eps_max`` [b_x] and ``max_field`` (``--vary-bx``) from the flags,
+    checked against the ranges magswim computes in."""
+    from magswim.design.waveform import EPS_MAX_RANGE
+    from magswim.errors import ParameterError
     from magswim.parameters.field import MAX_HARMONICS
 
     if not 1 <= args.harmonics <= MAX_HARMONICS:
@@ -149,13 +157,6 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--max-field", args.max_field, "not with --eps-max (one limit)")
         else:
             eps_max = b
-    from magswim.design.waveform import (
-        EPS_MAX_RANGE,
-        FREQUENCY_RANGE,
-        optimal_waveform,
-        waveform_swimmer,
-    )
-
     if eps_max is None:
         eps_max = device.field.eps if device is not None else 0.4
         if not eps_max > 0:
@@ -166,21 +167,37 @@ def run(args: argparse.Namespace) -> int:
         if args.eps_max is None and args.max_field is None:
             flag = f"--eps-max (the device's b_y/b_x = {eps_max:.6g})"
         raise ParameterError(flag, eps_max, f"in [{lo_e:g}, {hi_e:g}] (units of b_x)")
+    return constraint, eps_max, max_field
+
+
+def _max_frequency(args: argparse.Namespace, device, t_m: float) -> float | None:  # noqa: ANN001
+    """``--max-frequency`` as ``omega t_m`` (``None`` without it), checked."""
+    from magswim.design.waveform import FREQUENCY_RANGE
+    from magswim.errors import ParameterError
+
+    if args.max_frequency is None:
+        return None
+    wmax = _frequency_value(args.max_frequency, "--max-frequency", device, t_m)
+    lo_w, hi_w = FREQUENCY_RANGE
+    if not lo_w <= wmax <= hi_w:
+        unit = "1/t_m" if device is None else "Hz"
+        to = 1.0 if device is None else 1.0 / (2 * math.pi * t_m)
+        raise ParameterError(
+            "--max-frequency", args.max_frequency,
+            f"in [{lo_w * to:.3g}, {hi_w * to:.3g}] {unit} (omega t_m in [{lo_w:g}, {hi_w:g}])",
+        )  # fmt: skip
+    return wmax
+
+
+def run(args: argparse.Namespace) -> int:
+    device = _device_of(args)
+    constraint, eps_max, max_field = _limits(args, device)
+    from magswim.design.waveform import optimal_waveform, waveform_swimmer
 
     t_m = 1.0
     if device is not None:
         t_m = waveform_swimmer(None, None, device).t_m
-    wmax = None
-    if args.max_frequency is not None:
-        wmax = _frequency_value(args.max_frequency, "--max-frequency", device, t_m)
-        lo_w, hi_w = FREQUENCY_RANGE
-        if not lo_w <= wmax <= hi_w:
-            unit = "1/t_m" if device is None else "Hz"
-            to = 1.0 if device is None else 1.0 / (2 * math.pi * t_m)
-            raise ParameterError(
-                "--max-frequency", args.max_frequency,
-                f"in [{lo_w * to:.3g}, {hi_w * to:.3g}] {unit} (omega t_m in [{lo_w:g}, {hi_w:g}])",
-            )  # fmt: skip
+    wmax = _max_frequency(args, device, t_m)
     out_dir = None
     if args.out is not None:
         from magswim import _validation as check

@@ -86,6 +86,70 @@ def hill_harmonics(k: int) -> int:
     return max(min(8, k), k // 2)
 
 
+def _second_solve(  # noqa: PLR0913
+    sub: ShapeDynamics,
+    work: Work,
+    k: int,
+    grid: Grid,
+    a: np.ndarray,
+    ref: np.ndarray,
+    Xp: np.ndarray,  # noqa: N803
+    period: np.ndarray,
+    check_pts: np.ndarray,
+    newton_tol: float,
+    max_iter: int,
+) -> np.ndarray:
+    """``|X - X'|`` of the points ``check_pts`` of level ``k`` (on ``grid``), ``X'`` solved
+    again with 4 more harmonics
+    (``inf`` where that solve fails): the error estimate of a drift that is a small
+    difference."""
+    sub2 = sub.subset(check_pts)
+    grid2 = grid_for(k + 4, work.symmetric)
+    ref2 = ref[check_pts]
+    a2, st2, _, _, nf2 = newton(
+        sub2,
+        grid.resample(a[check_pts], ref2, grid2),
+        max_iter=max_iter,
+        tol=newton_tol,
+        grid=grid2,
+        a_ref=ref2,
+    )
+    work.nfev += nf2
+    X2 = _drift(sub2, grid2, a2, ref2, period[check_pts])[0]  # noqa: N806
+    return np.where(st2 == SolverStatus.SUCCESS, np.abs(X2 - Xp[check_pts]), np.inf)
+
+
+def _multipliers(  # noqa: PLR0913
+    sub: ShapeDynamics,
+    work: Work,
+    grid: Grid,
+    a: np.ndarray,
+    ref: np.ndarray,
+    jac: np.ndarray,
+    floquet: str,
+    floquet_steps: int | None,
+) -> np.ndarray:
+    """Floquet multipliers (P, n) of the orbits ``a`` on ``grid`` with node Jacobians ``jac``:
+    Hill's method on ``hill_harmonics(K)`` harmonics, or a Magnus integration."""
+    n = work.n
+    if floquet == "hill":
+        gh = grid_for(hill_harmonics(grid.k), work.symmetric)
+        jh = jac
+        if gh.symmetric and gh.k < grid.k and grid.m % gh.m == 0:
+            # the coarse nodes are every (m/m_h)-th node: J there is known exactly
+            jh = jac[:, :: grid.m // gh.m]
+        elif gh.k < grid.k:
+            ah = grid.resample(a, ref, gh)
+            sh = np.broadcast_to(gh.s, (a.shape[0], gh.m))
+            jh = sub.rates(sh, ah, jacobian=True).jacobian
+            work.nfev += a.shape[0] * gh.m * (n + 1)
+        big = newton_matrix(operator_for(gh.k, gh.symmetric, n), sub.omega, jh)
+        return hill_multipliers(big, sub.omega, gh)
+    full = 2 * grid.k + 1
+    steps = floquet_steps if floquet_steps is not None else max(4 * full, 64)
+    return magnus_multipliers(jac, sub.omega, grid, steps)
+
+
 def drift_and_stability(  # noqa: ANN202
     dyn: ShapeDynamics,
     work: Work,
@@ -126,20 +190,9 @@ def drift_and_stability(  # noqa: ANN202
         err = rounding.copy() if finite_err else np.nan_to_num(rounding, nan=np.inf)
         check_pts = np.flatnonzero(np.abs(Xp) < CHECK_RATIO * scale)
         if check_pts.size:
-            sub2 = sub.subset(check_pts)
-            grid2 = grid_for(k + 4, work.symmetric)
-            ref2 = ref[check_pts]
-            a2, st2, _, _, nf2 = newton(
-                sub2,
-                grid.resample(a[check_pts], ref2, grid2),
-                max_iter=max_iter,
-                tol=newton_tol,
-                grid=grid2,
-                a_ref=ref2,
+            d = _second_solve(
+                sub, work, k, grid, a, ref, Xp, period[pts_a], check_pts, newton_tol, max_iter
             )
-            work.nfev += nf2
-            X2 = _drift(sub2, grid2, a2, ref2, period[pts_a[check_pts]])[0]
-            d = np.where(st2 == SolverStatus.SUCCESS, np.abs(X2 - Xp[check_pts]), np.inf)
             err[check_pts] = np.maximum(err[check_pts], d)
         work.X_error[pts_a] = err
         inaccurate = ~(err <= np.maximum(X_RTOL * np.abs(Xp), X_ATOL * lscale[pts_a]))
@@ -147,23 +200,7 @@ def drift_and_stability(  # noqa: ANN202
             coeffs[pts_a, : grid.k + 1] = work.coefs[int(pts_a[0])]
         else:
             coeffs[pts_a, : grid.k + 1] = np.stack([work.coefs[int(i)] for i in pts_a])
-        if floquet == "hill":
-            gh = grid_for(hill_harmonics(grid.k), work.symmetric)
-            jh = jac
-            if gh.symmetric and gh.k < grid.k and grid.m % gh.m == 0:
-                # the coarse nodes are every (m/m_h)-th node: J there is known exactly
-                jh = jac[:, :: grid.m // gh.m]
-            elif gh.k < grid.k:
-                ah = grid.resample(a, ref, gh)
-                sh = np.broadcast_to(gh.s, (pts_a.size, gh.m))
-                jh = sub.rates(sh, ah, jacobian=True).jacobian
-                work.nfev += pts_a.size * gh.m * (n + 1)
-            big = newton_matrix(operator_for(gh.k, gh.symmetric, n), sub.omega, jh)
-            mu = hill_multipliers(big, sub.omega, gh)
-        else:
-            full = 2 * grid.k + 1
-            steps = floquet_steps if floquet_steps is not None else max(4 * full, 64)
-            mu = magnus_multipliers(jac, sub.omega, grid, steps)
+        mu = _multipliers(sub, work, grid, a, ref, jac, floquet, floquet_steps)
         mult[pts_a] = mu
         finite = np.all(np.isfinite(mu), axis=-1) & np.isfinite(X[pts_a])
         work.status[pts_a[finite & inaccurate]] = SolverStatus.INACCURATE

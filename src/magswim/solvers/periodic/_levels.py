@@ -17,7 +17,7 @@ from magswim.model.shape_contract import ShapeDynamics
 from magswim.model.shape_dynamics import linearly_stable, straight_state_eigenvalues
 from magswim.solvers.periodic._newton import continuation as eps_continuation
 from magswim.solvers.periodic._newton import linear_guess, newton
-from magswim.solvers.periodic._spectral import grid_for
+from magswim.solvers.periodic._spectral import Grid, grid_for
 
 #: Safety factor of the predicted number of harmonics: a point that is not resolved at the first
 #: level jumps to the first level whose tail, extrapolated geometrically from the coarse
@@ -130,6 +130,56 @@ def predict_level(c: np.ndarray, li: int, levels: tuple[int, ...], tail_tol: flo
     return np.where(ok, np.maximum(choice, li + 1), nxt)
 
 
+def _start(  # noqa: PLR0913
+    dyn: ShapeDynamics,
+    work: Work,
+    grid: Grid,
+    chunks: list[tuple[np.ndarray, np.ndarray | None]],
+    a0_jac: np.ndarray,
+    guess: np.ndarray | None,
+) -> np.ndarray:
+    """Starting nodes of the points of ``chunks`` on ``grid``: from their orbit's coefficients,
+    the warm-start ``guess`` (first level only), or the linear-response guess."""
+    parts = []
+    for idx, coef in chunks:
+        if coef is not None:
+            parts.append(grid.nodes_from(coef, work.a_ref[idx]))
+        elif guess is not None:  # warm-start coefficients (P, K' + 1, n)
+            parts.append(grid.nodes_from(guess[idx], work.a_ref[idx]))
+        else:
+            g = None if work.g_unit is None else work.g_unit[idx]
+            parts.append(
+                linear_guess(subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx], g_unit=g)
+            )
+    return parts[0] if len(parts) == 1 else np.concatenate(parts)
+
+
+def _route(  # noqa: PLR0913
+    pending: dict[int, list[tuple[np.ndarray, np.ndarray | None]]],
+    todo: np.ndarray,
+    coef: np.ndarray,
+    ok: np.ndarray,
+    accept: np.ndarray,
+    li: int,
+    levels: tuple[int, ...],
+    tail_tol: float,
+) -> None:
+    """Points not accepted at level ``li`` into ``pending``: converged with too large a tail to
+    the predicted level (from the first level) or the next, from their orbit; failed to the next
+    level from the linear guess."""
+    up = np.flatnonzero(ok & ~accept)
+    if up.size:
+        target = (
+            predict_level(coef[up], li, levels, tail_tol) if li == 0 else np.full(up.size, li + 1)
+        )
+        for lj in np.unique(target):
+            sel = up[target == lj]
+            pending.setdefault(int(lj), []).append((todo[sel], coef[sel]))
+    failed = np.flatnonzero(~ok)
+    if failed.size:
+        pending.setdefault(li + 1, []).append((todo[failed], None))
+
+
 def solve_levels(
     dyn: ShapeDynamics,
     work: Work,
@@ -162,18 +212,7 @@ def solve_levels(
             continue
         sub = subset(dyn, todo)
         ref = work.a_ref[todo]
-        parts = []
-        for idx, coef in chunks:
-            if coef is not None:
-                parts.append(grid.nodes_from(coef, work.a_ref[idx]))
-            elif li == 0 and guess is not None:  # warm-start coefficients (P, K' + 1, n)
-                parts.append(grid.nodes_from(guess[idx], work.a_ref[idx]))
-            else:
-                g = None if work.g_unit is None else work.g_unit[idx]
-                parts.append(
-                    linear_guess(subset(dyn, idx), grid, a0_jac[idx], work.a_ref[idx], g_unit=g)
-                )
-        a0 = parts[0] if len(parts) == 1 else np.concatenate(parts)
+        a0 = _start(dyn, work, grid, chunks, a0_jac, guess if li == 0 else None)
         a, st, it, rs, nf = newton(sub, a0, max_iter=max_iter, tol=newton_tol, grid=grid, a_ref=ref)
         work.nfev += nf
         ok = np.fromiter((x is SolverStatus.SUCCESS for x in st), bool, st.size)
@@ -209,18 +248,4 @@ def solve_levels(
             work.status[idx[tl[accept] > tail_tol]] = SolverStatus.NOT_CONVERGED
         if last:
             break
-        # converged with too large a tail: to the predicted level (from the first level) or
-        # the next, from their orbit; failed: the next level from the linear guess
-        up = np.flatnonzero(ok & ~accept)
-        if up.size:
-            target = (
-                predict_level(coef[up], li, levels, tail_tol)
-                if li == 0
-                else np.full(up.size, li + 1)
-            )
-            for lj in np.unique(target):
-                sel = up[target == lj]
-                pending.setdefault(int(lj), []).append((todo[sel], coef[sel]))
-        failed = np.flatnonzero(~ok)
-        if failed.size:
-            pending.setdefault(li + 1, []).append((todo[failed], None))
+        _route(pending, todo, coef, ok, accept, li, levels, tail_tol)

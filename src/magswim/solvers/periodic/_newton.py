@@ -141,6 +141,60 @@ def newton_matrix(op: _Operator, omega: np.ndarray, jac: np.ndarray) -> np.ndarr
     return big
 
 
+def _in_blocks(  # noqa: ANN202
+    dyn: ShapeDynamics,
+    a: np.ndarray,
+    max_iter: int,
+    tol: float,
+    grid: Grid,
+    ref: np.ndarray,
+):
+    """:func:`newton` on blocks of :data:`BLOCK` points, results concatenated."""
+    P = a.shape[0]
+    parts = [
+        newton(
+            dyn.subset(np.arange(i, min(i + BLOCK, P))),
+            a[i : i + BLOCK],
+            max_iter=max_iter,
+            tol=tol,
+            grid=grid,
+            a_ref=ref[i : i + BLOCK],
+        )  # fmt: skip
+        for i in range(0, P, BLOCK)
+    ]
+    return (
+        np.concatenate([q[0] for q in parts]),
+        np.concatenate([q[1] for q in parts]),
+        np.concatenate([q[2] for q in parts]),
+        np.concatenate([q[3] for q in parts]),
+        sum(q[4] for q in parts),
+    )
+
+
+def _small(step: np.ndarray, prev: np.ndarray, size: np.ndarray, tol: float) -> np.ndarray:
+    """Newton's stopping test (see :func:`newton`) on the step, the previous step and the
+    orbit's amplitude ``size``."""
+    amp = np.maximum(size, 1e-3)
+    st1 = np.minimum(step, 1.0)
+    left = st1 * (st1 / np.maximum(prev, 1e-300)) ** 2
+    return (step <= tol * amp) | ((step <= QUADRATIC * amp) & (left <= tol * amp))
+
+
+def _solve_each(big: np.ndarray, rhs: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    """``big^-1 rhs`` batched; where LAPACK fails on the batch, point by point, marking the
+    singular points in ``bad`` (their step is zero)."""
+    try:
+        return np.linalg.solve(big, rhs)
+    except np.linalg.LinAlgError:
+        delta = np.zeros_like(rhs)
+        for i in range(big.shape[0]):
+            try:
+                delta[i] = np.linalg.solve(big[i], rhs[i])
+            except np.linalg.LinAlgError:
+                bad[i] = True
+        return delta
+
+
 def newton(
     dyn: ShapeDynamics,
     a: np.ndarray,
@@ -159,24 +213,7 @@ def newton(
     grid = grid_for((m - 1) // 2, False) if grid is None else grid
     ref = _ref(P, n, a_ref)
     if P > BLOCK:  # blocks keep the Newton matrices in cache (and memory bounded)
-        parts = [
-            newton(
-                dyn.subset(np.arange(i, min(i + BLOCK, P))),
-                a[i : i + BLOCK],
-                max_iter=max_iter,
-                tol=tol,
-                grid=grid,
-                a_ref=ref[i : i + BLOCK],
-            )  # fmt: skip
-            for i in range(0, P, BLOCK)
-        ]
-        return (
-            np.concatenate([q[0] for q in parts]),
-            np.concatenate([q[1] for q in parts]),
-            np.concatenate([q[2] for q in parts]),
-            np.concatenate([q[3] for q in parts]),
-            sum(q[4] for q in parts),
-        )
+        return _in_blocks(dyn, a, max_iter, tol, grid, ref)
     op = operator_for(grid.k, grid.symmetric, n)
     if P == 1:
         return _newton_one(dyn, a, max_iter, tol, grid, op, ref)
@@ -205,16 +242,7 @@ def newton(
         if bad.any():
             big[bad] = np.eye(n * m)
             rhs[bad] = 0.0
-        try:
-            delta = np.linalg.solve(big, rhs)
-        except np.linalg.LinAlgError:
-            delta = np.zeros_like(rhs)
-            for i in range(big.shape[0]):
-                try:
-                    delta[i] = np.linalg.solve(big[i], rhs[i])
-                except np.linalg.LinAlgError:
-                    bad[i] = True
-        delta = delta.reshape(-1, n, m).transpose(0, 2, 1)
+        delta = _solve_each(big, rhs, bad).reshape(-1, n, m).transpose(0, 2, 1)
         step = np.max(np.abs(delta), axis=(1, 2))
         scale = np.where(step > 1.0, 1.0 / np.maximum(step, 1e-300), 1.0)  # trust region 1 rad
         aa = aa - scale[:, None, None] * delta
@@ -225,11 +253,7 @@ def newton(
         diverged = ~nonfinite & (size > DIVERGENCE_BOUND)
         # converged: the step is below tol, or in the quadratic regime (step <= QUADRATIC times
         # the amplitude) the error left after it, ~ step^3/previous^2, is (one step saved)
-        amp = np.maximum(size, 1e-3)
-        st1 = np.minimum(step, 1.0)
-        left = st1 * (st1 / np.maximum(prev, 1e-300)) ** 2
-        small = (step <= tol * amp) | ((step <= QUADRATIC * amp) & (left <= tol * amp))
-        converged = ~nonfinite & ~diverged & small & (scale == 1)
+        converged = ~nonfinite & ~diverged & _small(step, prev, size, tol) & (scale == 1)
         done = nonfinite | diverged | converged
         if np.any(done):
             status[active[nonfinite]] = SolverStatus.NON_FINITE

@@ -37,6 +37,7 @@ closed-form two-link dynamics (exact to rounding), by central differences otherw
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,6 +174,82 @@ def _param_rates(dyn: ShapeDynamics, s: np.ndarray, a: np.ndarray, name: str, va
     return d.rates(s, a, velocities=False).rates
 
 
+def _adjoint(sub: ShapeDynamics, a: np.ndarray, om: np.ndarray, line_integral: bool):  # noqa: ANN202
+    """Phases ``s`` (P, M), the spectral derivative ``da`` (P, M, n) of the orbit nodes ``a``
+    and the adjoint ``lambda`` (P, M, n) of ``X`` for the collocation residual: ``J^T lambda =
+    dX/da`` (``X`` the line integral of the gain, or ``T mean xdot``)."""
+    P, m, n = a.shape
+    s = np.broadcast_to(2 * np.pi * np.arange(m) / m, (P, m))
+    d = fourier_diff_matrix(m)
+    da = np.einsum("jk,pkc->pjc", d, a)
+    jf, jx = _state_jacobians(sub, s, a)
+    # dX/da at fixed p
+    if line_integral:
+        gx = sub.lab_velocity_gain(a)[0]
+        g0 = sub.lab_velocity_gain(np.mean(a, axis=1, keepdims=True))[0]
+        gx = gx - g0
+        gX = (2 * np.pi / m) * (
+            np.einsum("pjck,pjc->pjk", jx, da) + np.einsum("ij,pic->pjc", d, gx)
+        )  # noqa: N806
+    else:
+        gX = (2 * np.pi / om)[:, None, None] / m * jx  # noqa: N806
+    big = np.broadcast_to(om[:, None, None] * np.kron(d, np.eye(n)), (P, m * n, m * n))
+    big = np.array(big)
+    blk = np.arange(m)[:, None] * n + np.arange(n)[None, :]
+    big[:, blk[:, :, None], blk[:, None, :]] -= jf
+    lam = np.linalg.solve(np.swapaxes(big, 1, 2), gX.reshape(P, m * n, 1))
+    return s, da, lam.reshape(P, m, n)
+
+
+def _coefficient_gradients(  # noqa: PLR0913
+    sub: ShapeDynamics,
+    a: np.ndarray,
+    om: np.ndarray,
+    b_x: np.ndarray,
+    harmonics: int,
+    line_integral: bool,
+    total: Callable[..., np.ndarray],
+) -> dict[str, np.ndarray]:
+    """``dX`` with respect to the waveform coefficients (``bx_mean``, ..., ``by_sin``) of the
+    orbits ``a`` (P, M, n): the rates are affine in the field, so ``df/dc`` is a field response
+    times the coefficient's basis function at the nodes; ``total`` adds the adjoint term."""
+    m = a.shape[1]
+    _, Fx, Fy, _, Xx, Xy = _field_responses(sub, a)  # noqa: N806
+    per = (2 * np.pi / om / m)[:, None]  # T/M for the explicit x-velocity term
+    bx = b_x[:, None]
+    basis = {"mean": [np.ones(m)]}
+    nn = np.arange(1, harmonics + 1)[:, None] * np.arange(m)[None, :] * (2 * np.pi / m)
+    basis["cos"], basis["sin"] = list(np.cos(nn)), list(np.sin(nn))
+    out = {}
+    for comp, F, Xc in (("bx", Fx, Xx), ("by", Fy, Xy)):  # noqa: N806
+        for kind, rows in basis.items():
+            vals = []
+            for row in rows:
+                w = bx * row[None, :]  # d(field)/d(coefficient) at the nodes (P, M)
+                expl = 0.0 if line_integral else np.sum(per * Xc * w, axis=1)
+                vals.append(total(F * w[..., None], expl))
+            out[f"{comp}_{kind}"] = vals[0] if kind == "mean" else np.stack(vals, axis=-1)
+    return out
+
+
+def _eps_gradient(
+    coef: dict[str, np.ndarray],
+    dX: dict[str, np.ndarray],
+    harmonics: int,  # noqa: N803
+) -> np.ndarray:
+    """``dX/deps`` (P,): ``eps`` scales the oscillating part of the field, so ``dX/deps =
+    sum_c (c/eps) dX/dc`` over the harmonic coefficients ``c`` (NaN where ``eps = 0``)."""
+    harm = ("bx_cos", "bx_sin", "by_cos", "by_sin")
+    eps = np.sqrt(sum(np.sum(np.square(coef[k]), axis=-1) for k in harm))
+    deps = np.zeros(eps.shape)
+    for k in harm:
+        c = coef[k]
+        h = min(c.shape[-1], harmonics)
+        deps = deps + np.sum(c[:, :h] * dX[k][:, :h], axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(eps > 0, deps / np.where(eps > 0, eps, 1.0), np.nan)
+
+
 def orbit_sensitivity(
     model: ChainModel,
     orbit: PeriodicOrbit | None = None,
@@ -217,7 +294,7 @@ def orbit_sensitivity(
     if orbit is None:
         orbit = periodic_orbit(model, **options)  # type: ignore[arg-type]
     dyn = shape_dynamics(model)
-    P, n = dyn.size, dyn.n
+    P = dyn.size
     coef, b_x = _field_coefficients(model, P)
     H = max(coef["by_sin"].shape[-1], 1) if harmonics is None else int(harmonics)
     if H < 1:
@@ -225,11 +302,9 @@ def orbit_sensitivity(
     two_link = dyn.gain_form  # X is the line integral of a closed-form gain
     affine = list(dyn.parameter_names)
     dimless = "k" in affine and getattr(model, "dimensionless_parameters", None) is not None
-    names = ["omega", "bx_mean", "by_mean"] + affine
-    names += ["alpha", "beta"] if dimless else []
+    names = ["omega", "bx_mean", "by_mean", *affine] + (["alpha", "beta"] if dimless else [])
     dX = {k: np.full(P, np.nan) for k in names}
-    for k in ("bx_cos", "bx_sin", "by_cos", "by_sin"):
-        dX[k] = np.full((P, H), np.nan)
+    dX |= {k: np.full((P, H), np.nan) for k in ("bx_cos", "bx_sin", "by_cos", "by_sin")}
     X = np.asarray(orbit.X, dtype=float).reshape(P)
     omega = np.asarray(dyn.omega, dtype=float).reshape(P)
     coeffs = np.asarray(orbit.coefficients).reshape((P,) + orbit.coefficients.shape[-2:])
@@ -237,30 +312,10 @@ def orbit_sensitivity(
     kh = np.asarray(orbit.n_harmonics).reshape(P)
     for k in np.unique(kh[ok]):
         pts = np.flatnonzero(ok & (kh == k))
-        m = 2 * int(k) + 1
         sub = dyn.subset(pts)
         a = _nodes(coeffs[pts], int(k))
-        s = np.broadcast_to(2 * np.pi * np.arange(m) / m, (pts.size, m))
-        d = fourier_diff_matrix(m)
-        da = np.einsum("jk,pkc->pjc", d, a)
         om = omega[pts]
-        jf, jx = _state_jacobians(sub, s, a)
-        # dX/da at fixed p
-        if two_link:
-            gx = sub.lab_velocity_gain(a)[0]
-            g0 = sub.lab_velocity_gain(np.mean(a, axis=1, keepdims=True))[0]
-            gx = gx - g0
-            gX = (2 * np.pi / m) * (
-                np.einsum("pjck,pjc->pjk", jx, da) + np.einsum("ij,pic->pjc", d, gx)
-            )
-        else:
-            gX = (2 * np.pi / om)[:, None, None] / m * jx
-        big = np.broadcast_to(om[:, None, None] * np.kron(d, np.eye(n)), (pts.size, m * n, m * n))
-        big = np.array(big)
-        blk = np.arange(m)[:, None] * n + np.arange(n)[None, :]
-        big[:, blk[:, :, None], blk[:, None, :]] -= jf
-        lam = np.linalg.solve(np.swapaxes(big, 1, 2), gX.reshape(pts.size, m * n, 1))
-        lam = lam.reshape(pts.size, m, n)
+        s, da, lam = _adjoint(sub, a, om, two_link)
 
         def total(
             df: np.ndarray, dx_explicit: np.ndarray | float = 0.0, lam: np.ndarray = lam
@@ -269,42 +324,16 @@ def orbit_sensitivity(
             return dx_explicit + np.sum(lam * df, axis=(1, 2))
 
         dX["omega"][pts] = (0.0 if two_link else -X[pts] / om) - np.sum(lam * da, axis=(1, 2))
-        _, Fx, Fy, _, Xx, Xy = _field_responses(sub, a)
-        per = (2 * np.pi / om / m)[:, None]  # T/M for the explicit x-velocity term
-        bx = b_x[pts][:, None]
-        basis = {"mean": [np.ones(m)]}
-        nn = np.arange(1, H + 1)[:, None] * np.arange(m)[None, :] * (2 * np.pi / m)
-        basis["cos"], basis["sin"] = list(np.cos(nn)), list(np.sin(nn))
-        for comp, F, Xc in (("bx", Fx, Xx), ("by", Fy, Xy)):
-            for kind, rows in basis.items():
-                vals = []
-                for row in rows:
-                    w = bx * row[None, :]  # d(field)/d(coefficient) at the nodes (P, M)
-                    expl = 0.0 if two_link else np.sum(per * Xc * w, axis=1)
-                    vals.append(total(F * w[..., None], expl))
-                key = f"{comp}_{kind}"
-                if kind == "mean":
-                    dX[key][pts] = vals[0]
-                else:
-                    dX[key][pts] = np.stack(vals, axis=-1)
-        if affine:
-            # f is affine in each of k, h1, h2 at fixed a: df/dp = f(p = 1) - f(p = 0)
-            for name in affine:
-                d_f = _param_rates(sub, s, a, name, 1.0) - _param_rates(sub, s, a, name, 0.0)
-                dX[name][pts] = total(d_f)
+        for key, v in _coefficient_gradients(sub, a, om, b_x[pts], H, two_link, total).items():
+            dX[key][pts] = v
+        # f is affine in each of k, h1, h2 at fixed a: df/dp = f(p = 1) - f(p = 0)
+        for name in affine:
+            d_f = _param_rates(sub, s, a, name, 1.0) - _param_rates(sub, s, a, name, 0.0)
+            dX[name][pts] = total(d_f)
         if dimless:  # k = alpha/16, h1 = beta (h2 = 1)
             dX["alpha"][pts] = dX["k"][pts] / 16.0
             dX["beta"][pts] = dX["h1"][pts]
-    # eps scales the oscillating part of the field: dX/deps = sum_c (c/eps) dX/dc
-    harm = ("bx_cos", "bx_sin", "by_cos", "by_sin")
-    eps = np.sqrt(sum(np.sum(np.square(coef[k]), axis=-1) for k in harm))
-    deps = np.zeros(P)
-    for k in harm:
-        c = coef[k]
-        h = min(c.shape[-1], H)
-        deps = deps + np.sum(c[:, :h] * dX[k][:, :h], axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        dX["eps"] = np.where(eps > 0, deps / np.where(eps > 0, eps, 1.0), np.nan)
+    dX["eps"] = _eps_gradient(coef, dX, H)
     dV = {k: (omega.reshape((P,) + (1,) * (v.ndim - 1)) / (2 * np.pi)) * v for k, v in dX.items()}
     dV["omega"] = X / (2 * np.pi) + dV["omega"]
     shape = model.batch_shape

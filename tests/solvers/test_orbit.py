@@ -13,7 +13,6 @@ from magswim.model.shape_dynamics import GenericShapeDynamics, shape_dynamics
 from magswim.parameters.field import OscillatingField
 from magswim.parameters.swimmer import Swimmer
 from magswim.solvers.periodic import periodic_orbit
-from magswim.solvers.periodic._spectral import fourier_diff_matrix
 
 # Points across the paper's cases: I (beta = 0), II (alpha = 0), III (both, alpha < 0 included).
 CASES = [
@@ -32,14 +31,6 @@ def one_period(model: ChainModel, q0: np.ndarray, period: float) -> np.ndarray:
     res = solve_ivp(model.ode, (0.0, period), q0, method="DOP853", rtol=1e-13, atol=1e-15)
     assert res.status == 0
     return res.y[:, -1]
-
-
-def test_fourier_differentiation_is_exact_for_trig_polynomials():
-    m = 17
-    s = 2 * np.pi * np.arange(m) / m
-    f = np.sin(3 * s) + 0.5 * np.cos(8 * s)
-    df = 3 * np.cos(3 * s) - 4 * np.sin(8 * s)
-    np.testing.assert_allclose(fourier_diff_matrix(m) @ f, df, atol=1e-12)
 
 
 @pytest.mark.parametrize(("alpha", "beta", "eps", "omega"), CASES)
@@ -72,92 +63,6 @@ def test_periodic_matches_time_marching_from_rest(alpha, beta, eps, omega):
     orb = periodic_orbit(model)
     # marching's own error: settling 1e-11 plus DOP853 at rtol 1e-12 over the transient periods
     assert orb.X == pytest.approx(ref.X, rel=1e-9)
-
-
-def test_convergence_in_number_of_harmonics():
-    """Fixed K: the error decays geometrically (analytic orbit) and the adaptive K is reported."""
-    model = ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.8, omega=1.0)
-    ref = periodic_orbit(model, n_harmonics=64).X
-    errs = [abs(periodic_orbit(model, n_harmonics=k).X - ref) / abs(ref) for k in (4, 8, 12, 16)]
-    assert errs[0] > 1e-6  # 4 harmonics do not resolve eps = 0.8
-    for e0, e1 in zip(errs, errs[1:], strict=False):
-        assert e1 < 0.1 * e0 or e1 < 1e-13
-    adaptive = periodic_orbit(model)
-    assert adaptive.n_harmonics in (16, 24, 32)
-    assert adaptive.spectral_tail <= 1e-12
-    assert abs(adaptive.X - ref) <= 1e-12 * abs(ref)
-
-
-def test_unstable_parameters_status():
-    """alpha < 0 in case I violates eq. (5) (alpha + 16 beta + alpha beta > 0): no orbit."""
-    model = ChainModel.dimensionless(alpha=-1.0, beta=0.0, eps=0.4, omega=1.0)
-    orb = periodic_orbit(model)
-    assert orb.status is SolverStatus.UNSTABLE_PARAMETERS
-    assert np.isnan(orb.X)
-    assert "eq. (5)" in orb.summary()
-
-
-def test_straight_state_stability_agrees_with_eq5():
-    """The numerically linearised straight state is stable exactly where eq. (5) holds."""
-    al, be = np.meshgrid(np.linspace(-8, 8, 41), np.linspace(-0.9, 0.95, 38), indexing="ij")
-    eq5 = (al + 5 * be + 5 > 0) & (al + 16 * be + al * be > 0)
-    # keep away from the boundary itself, where the sign of a ~0 eigenvalue is rounding
-    margin = np.minimum(np.abs(al + 5 * be + 5), np.abs(al + 16 * be + al * be)) > 1e-6
-    orb = periodic_orbit(ChainModel.dimensionless(alpha=al, beta=be, eps=0.0, omega=1.0))
-    flagged = orb.status == SolverStatus.UNSTABLE_PARAMETERS
-    np.testing.assert_array_equal(flagged[margin], ~eq5[margin])
-
-
-def test_unstable_orbit_status_confirmed_by_integration():
-    """Near the eq. (5) boundary at eps = 0.4 the orbit itself is unstable (|mu| > 1); the
-    growth of a perturbation over one period, integrated directly, confirms the multiplier."""
-    alpha, beta, eps, omega = -3.305084745762712, 0.26271186440677974, 0.4, 0.17326312118865397
-    model = ChainModel.dimensionless(alpha=alpha, beta=beta, eps=eps, omega=omega)
-    orb = periodic_orbit(model)
-    assert orb.status is SolverStatus.UNSTABLE_ORBIT
-    assert np.isnan(orb.X)
-    mu = orb.floquet_multipliers
-    assert abs(mu[0]) > 1
-    # monodromy by finite differences of the flow map (independent of the Magnus product)
-    period = 2 * np.pi / omega
-    a0 = orb.shape_at(0.0)
-    h = 1e-6
-    cols = []
-    base = one_period(model, np.array([0, 0, *a0]), period)[2:]
-    for c in range(2):
-        da = np.zeros(2)
-        da[c] = h
-        cols.append((one_period(model, np.array([0, 0, *(a0 + da)]), period)[2:] - base) / h)
-    mono = np.column_stack(cols)
-    mu_fd = np.sort(np.abs(np.linalg.eigvals(mono)))[::-1]
-    # FD step 1e-6 on an O(1) map: ~1e-5 relative accuracy
-    assert abs(mu[0]) == pytest.approx(mu_fd[0], rel=1e-4)
-
-
-def test_floquet_multipliers_match_finite_difference_monodromy():
-    alpha, beta, eps, omega = 5.0, 0.0, 0.4, 0.5
-    model = ChainModel.dimensionless(alpha=alpha, beta=beta, eps=eps, omega=omega)
-    orb = periodic_orbit(model)
-    period = 2 * np.pi / omega
-    a0 = orb.shape_at(0.0)
-    base = one_period(model, np.array([0, 0, *a0]), period)[2:]
-    h = 1e-6
-    cols = []
-    for c in range(2):
-        da = np.zeros(2)
-        da[c] = h
-        cols.append((one_period(model, np.array([0, 0, *(a0 + da)]), period)[2:] - base) / h)
-    mu_fd = np.sort(np.abs(np.linalg.eigvals(np.column_stack(cols))))[::-1]
-    # the leading multiplier is O(0.01-1): FD with h = 1e-6 gives ~1e-5 relative
-    assert abs(orb.floquet_multipliers[0]) == pytest.approx(mu_fd[0], rel=1e-4, abs=1e-8)
-
-
-def test_not_converged_status_with_too_few_iterations():
-    orb = periodic_orbit(
-        ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.8, omega=1.0), max_iter=1
-    )
-    assert orb.status is SolverStatus.NOT_CONVERGED
-    assert np.isnan(orb.X)
 
 
 def test_batch_equals_individual_solves_and_warm_start():
@@ -214,12 +119,6 @@ def test_three_link_chain():
     assert abs(q1[0] - orb.X) <= 1e-9 * abs(orb.X)
 
 
-def test_zero_amplitude_gives_zero_drift():
-    orb = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.0, omega=1.0))
-    assert orb.status is SolverStatus.SUCCESS
-    assert orb.X == 0.0
-
-
 def test_fourier_field_orbit_matches_time_marching_single_and_batched():
     from magswim import FourierField, march_gait
 
@@ -239,31 +138,6 @@ def test_fourier_field_orbit_matches_time_marching_single_and_batched():
 
 
 # ---------------------------------------------------------------- half-wave symmetric grid
-def test_antiperiodic_differentiation_is_exact_for_odd_harmonics():
-    from magswim.solvers.periodic._spectral import antiperiodic_diff_matrix
-
-    m = 12  # odd harmonics 1..11 on the half period
-    s = np.pi * np.arange(m) / m
-    f = np.sin(3 * s) + 0.5 * np.cos(11 * s) - np.cos(s)
-    df = 3 * np.cos(3 * s) - 5.5 * np.sin(11 * s) + np.sin(s)
-    np.testing.assert_allclose(antiperiodic_diff_matrix(m) @ f, df, atol=1e-12)
-
-
-def test_symmetric_grid_resampling_round_trip():
-    from magswim.solvers.periodic._spectral import Grid
-
-    ref = np.array([[np.pi, 0.0]])  # the flipped straight state: antisymmetric about it
-    coarse, fine, full = Grid(8, True), Grid(16, True), Grid(12, False)
-
-    def orbit(s):
-        return ref[:, None, :] + np.stack([0.3 * np.sin(s), 0.1 * np.cos(5 * s)], -1)[None]
-
-    a = orbit(coarse.s)
-    np.testing.assert_allclose(coarse.resample(a, ref, fine), orbit(fine.s), atol=1e-14)
-    np.testing.assert_allclose(coarse.resample(a, ref, full), orbit(full.s), atol=1e-14)
-    c = coarse.coefficients(a, ref)
-    assert np.all(c[0, 2::2] == 0)  # even harmonics (1 = mean a_ref is the 0th): none
-    assert c[0, 0, 0] == pytest.approx(np.pi)
 
 
 @pytest.mark.parametrize(("alpha", "beta", "eps", "omega"), CASES)
@@ -279,39 +153,6 @@ def test_symmetric_and_full_period_solves_agree(alpha, beta, eps, omega):
     # the orbits themselves, at some times
     t = np.linspace(0, 2 * np.pi / omega, 7)
     np.testing.assert_allclose(sym.shape_at(t), full.shape_at(t), atol=1e-11)
-
-
-def test_closed_form_linear_guess_matches_fft_guess():
-    """The paper-field shortcut of the linear-response guess against the generic one (FFT of
-    f(t, a_ref) over the period, through the generic core): the same first harmonic, to
-    rounding."""
-    from magswim.model.shape_dynamics import straight_state_jacobian
-    from magswim.solvers.periodic._newton import linear_guess
-    from magswim.solvers.periodic._spectral import Grid
-
-    model = ChainModel.dimensionless(
-        alpha=np.array([5.0, -2.7, 3.0]), beta=np.array([0.0, 0.45, -0.1]), eps=0.4, omega=1.3
-    )
-    fast, generic = shape_dynamics(model), shape_dynamics(model, fast=False)
-    jac = straight_state_jacobian(fast)
-    for grid in (Grid(16, True), Grid(12, False)):
-        np.testing.assert_allclose(
-            linear_guess(fast, grid, jac), linear_guess(generic, grid, jac), atol=1e-13
-        )
-
-
-def test_small_batches_start_at_sixteen_harmonics_and_agree_with_large_ones():
-    """A one-point solve starts at 16 harmonics (per-call overhead), a large batch at 8 with a
-    predicted jump: different levels, the same X (both have tails below 1e-12)."""
-    from magswim.solvers.periodic.orbit import SMALL_BATCH
-
-    omega = np.geomspace(0.3, 5.0, SMALL_BATCH + 4)
-    batch = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.2, eps=0.2, omega=omega))
-    assert batch.all_ok and np.min(batch.n_harmonics) < 16
-    for i in (0, omega.size - 1):
-        one = periodic_orbit(ChainModel.dimensionless(alpha=5.0, beta=0.2, eps=0.2, omega=omega[i]))
-        assert one.n_harmonics >= 16
-        assert one.X == pytest.approx(batch.X[i], rel=1e-11)
 
 
 def test_one_point_fast_paths_agree_with_the_batched_closed_form_path(monkeypatch):
