@@ -155,6 +155,13 @@ def test_balance_residuals_vanish(alpha, beta, eps, omega, drag_ratio, t, q):
     assert np.max(np.abs(model.balance_residuals(t, q, qdot + 1e-3))) > 1e-6
 
 
+# five tight marches (DOP853 at rtol 1e-12 to X settled to 1e-11): about 100 s at load 10, in
+# `make test-slow`; the same comparison (periodic_gait against march_gait at the same
+# tolerances) runs fast in
+# tests/gait/test_periodic_gait.py::test_physical_fig1_swimmer_matches_march, and the periodic
+# X against a direct DOP853 integration on seven cases in
+# tests/solvers/test_periodic.py::test_orbit_is_periodic_solution_and_X_matches_integration
+@pytest.mark.slow
 @_settings(5)
 @given(
     alpha=st.floats(1.0, 20.0),

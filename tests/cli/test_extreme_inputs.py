@@ -81,7 +81,12 @@ CASES = [
     # 3. hangs
     (["simulate", "--t-end", "1e-320", "--no-plot", "--out", "{tmp}/a"], 2, "--t-end"),
     (["simulate", "--omega", "1e308", "--no-plot", "--out", "{tmp}/a"], 2, "omega"),
-    (["gait", "--method", "march", "--omega", "1e-6"], 2, "evaluations"),
+    # a march run to the CLI's default evaluation bound: ~10 s of CPU (120 s at load 10), in
+    # `make test-slow`; the same bound and message path is checked fast by
+    # tests/gait/test_marching.py::test_work_bounds_name_their_limit (max_nfev = 2000)
+    pytest.param(
+        ["gait", "--method", "march", "--omega", "1e-6"], 2, "evaluations", marks=pytest.mark.slow
+    ),  # fmt: skip
     # 4. one line, naming the right parameter
     (["theory", "--alpha", "1e308"], 2, "alpha"),
     (["gait", "--length", "1e-320"], 2, "--length"),
@@ -115,7 +120,9 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize(("argv", "rc", "word"), CASES, ids=[" ".join(c[0][:3]) for c in CASES])
+@pytest.mark.parametrize(
+    ("argv", "rc", "word"), CASES, ids=[" ".join(getattr(c, "values", c)[0][:3]) for c in CASES]
+)
 def test_issue_kinds(argv, rc, word, tmp_path):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     got, out, err, wall = _run(argv)
