@@ -29,10 +29,12 @@ Each value flag takes a RANGE:
 Ranges must not be empty and must increase (start < stop when num > 1; lists a < b < c).
 
 --out is a Zarr store (a directory, e.g. big.zarr): each finished chunk is written as its own
-region with a checksum. An --out ending in .nc runs in the store OUT.zarr and is exported to
-that one NetCDF file when every point is done. After an interruption (Ctrl-C, SIGTERM, a kill,
-a lost Dask cluster), rerun the same command with --resume: the saved chunks are verified and
-only the missing (or corrupt) ones computed. `magswim sweep export STORE OUT.nc` writes a
+region with a checksum. An --out ending in .nc is written chunk by chunk into that one NetCDF
+file (renamed into place when every point is done); its working store OUT.zarr saves the chunks
+once the sweep has run 30 s, or when Ctrl-C or SIGTERM stops it. After an interruption (Ctrl-C,
+SIGTERM, a kill, a lost Dask cluster), rerun the same command with --resume: the saved chunks
+are verified and only the missing (or corrupt) ones computed (where nothing was saved, it
+starts). `magswim sweep export STORE OUT.nc` writes a
 finished store as one NetCDF file. Sweeps of more than --max-points points (default
 10,000,000) are refused with their estimated time and disk size.
 
