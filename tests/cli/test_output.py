@@ -182,9 +182,12 @@ def test_waveform_coefficients_zero_to_rounding(capsys, tmp_path):
 
 
 def test_csv_headers_use_the_json_names(capsys, tmp_path):
-    assert main(["curve", "--device", "example", "--frequency", "5,10", "--out",
+    # a log range: its points are computed (np.geomspace gives 20.000000000000004 and
+    # 200.00000000000003), printed to 12 digits in both
+    assert main(["curve", "--device", "example", "--frequency", "2:2000:4:log", "--out",
                  str(tmp_path / "c"), "--json"]) == 0  # fmt: skip
     js = json.loads(capsys.readouterr().out)
+    assert js["frequency_Hz"] == [2.0, 20.0, 200.0, 2000.0]
     with (tmp_path / "c" / "curve.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     for key in (

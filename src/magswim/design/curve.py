@@ -99,7 +99,7 @@ class SpeedCurve:
                 ok = self.status[i].ok
                 w.writerow(
                     [
-                        repr(float(f)),
+                        repr(float(f"{float(f):.12g}")),  # a range's points: no noise
                         num(self.X_m[i], ok),
                         num(self.V_m_per_s[i], ok),
                         num(self.V_body_lengths_per_s[i], ok),

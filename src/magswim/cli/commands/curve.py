@@ -6,7 +6,7 @@ import argparse
 
 from magswim.cli.commands._common import print_json
 from magswim.cli.commands._device import add_device_argument, device_from_args, frequency_range
-from magswim.cli.commands._output import SOLVED_DIGITS, exact, length_unit, quantity
+from magswim.cli.commands._output import SOLVED_DIGITS, exact, length_unit, quantity, round_sig
 
 NAME = "curve"
 HELP = "speed against frequency of a device (exact), CSV and plot"
@@ -65,7 +65,10 @@ def run(args: argparse.Namespace) -> int:
             NAME,
             {
                 "device": device.name,
-                "frequency_Hz": [exact(v, converted=True) for v in f] if given else f,
+                # a list as given; the points of a range (computed) to 12 digits, as in the CSV
+                "frequency_Hz": [
+                    exact(v, converted=True) if given else exact(round_sig(v, 12)) for v in f
+                ],  # fmt: skip
                 "X_m": [float(v) if k else None for v, k in zip(curve.X_m, ok, strict=True)],
                 "V_m_per_s": [
                     float(v) if k else None for v, k in zip(curve.V_m_per_s, ok, strict=True)
