@@ -149,8 +149,6 @@ class FourierField:
 
     #: Names of the Fourier coefficient fields, in the order of their components.
     COEFFICIENTS: ClassVar[tuple[str, ...]] = ("bx_cos", "bx_sin", "by_cos", "by_sin")
-    # the former private name, read by sweeps/executors.py until that code moves (issue 22)
-    _names: ClassVar[tuple[str, ...]] = COEFFICIENTS
 
     b_x: float = 1.0
     omega: float | np.ndarray = 1.0
