@@ -130,8 +130,6 @@ class TwoLinkShapeDynamics:
         Jacobian is exact (the tests check it against complex-step differentiation). The
         results are written into preallocated arrays (``out=``): a small batch costs its NumPy
         calls, not its arithmetic."""
-        # one piece: the rates, the velocities, the gains and the Jacobian share every
-        # intermediate, and a small batch costs its NumPy calls (no helper calls on this path)
         if field is None:
             bx, by = self._field(s)
         else:

@@ -40,6 +40,33 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.set_defaults(func=run)
 
 
+def _json(curve, f, given: bool, files: list) -> dict:  # noqa: ANN001
+    """The ``--json`` object of a speed curve ``curve`` at the frequencies ``f`` [Hz] (``given``:
+    a list as the user wrote it, else the computed points of a range)."""
+    ok = curve.ok
+    best = curve.best
+    device = curve.device
+    return {
+        "device": device.name,
+        # a list as given; the points of a range (computed) to 12 digits, as in the CSV
+        "frequency_Hz": [
+            exact(v, converted=True) if given else exact(round_sig(v, 12)) for v in f
+        ],  # fmt: skip
+        "X_m": [float(v) if k else None for v, k in zip(curve.X_m, ok, strict=True)],
+        "V_m_per_s": [float(v) if k else None for v, k in zip(curve.V_m_per_s, ok, strict=True)],
+        "V_body_lengths_per_s": [
+            float(v) if k else None for v, k in zip(curve.V_body_lengths_per_s, ok, strict=True)
+        ],
+        "V_leading_order_m_per_s": None
+        if curve.V_leading_m_per_s is None
+        else curve.V_leading_m_per_s,
+        "status": [s.label for s in curve.status],
+        "best_frequency_Hz": None if best is None else best[0],
+        "best_V_m_per_s": None if best is None else best[1],
+        "files": [str(p) for p in files],
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     from magswim import _validation as check
     from magswim.design.curve import device_curve
@@ -60,33 +87,7 @@ def run(args: argparse.Namespace) -> int:
         plot = write_curve_plot(curve, out / "curve.png", units=units)
         files = [curve.write_csv(out / "curve.csv"), *plot]
     if args.json:
-        ok = curve.ok
-        print_json(
-            NAME,
-            {
-                "device": device.name,
-                # a list as given; the points of a range (computed) to 12 digits, as in the CSV
-                "frequency_Hz": [
-                    exact(v, converted=True) if given else exact(round_sig(v, 12)) for v in f
-                ],  # fmt: skip
-                "X_m": [float(v) if k else None for v, k in zip(curve.X_m, ok, strict=True)],
-                "V_m_per_s": [
-                    float(v) if k else None for v, k in zip(curve.V_m_per_s, ok, strict=True)
-                ],
-                "V_body_lengths_per_s": [
-                    float(v) if k else None
-                    for v, k in zip(curve.V_body_lengths_per_s, ok, strict=True)
-                ],
-                "V_leading_order_m_per_s": None
-                if curve.V_leading_m_per_s is None
-                else curve.V_leading_m_per_s,
-                "status": [s.label for s in curve.status],
-                "best_frequency_Hz": None if best is None else best[0],
-                "best_V_m_per_s": None if best is None else best[1],
-                "files": [str(p) for p in files],
-            },
-            digits=SOLVED_DIGITS,
-        )
+        print_json(NAME, _json(curve, f, given, files), digits=SOLVED_DIGITS)
         return 0
     n_bad = int((~curve.ok).sum())
     print(f"{device.name}: {f.size} frequencies from {f[0]:.3g} to {f[-1]:.3g} Hz")
