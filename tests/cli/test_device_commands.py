@@ -160,3 +160,14 @@ def test_vary_and_free_help_list_the_valid_names(capsys):
     with pytest.raises(SystemExit):
         main(["design", "--help"])
     assert "frequency and parameter paths" in " ".join(capsys.readouterr().out.split())
+
+
+def test_fit_text_in_the_device_units(tmp_path, capsys):
+    # the example device's field is 5 mT and its links 10 um: a fitted b_y reads in mT
+    code, out, _ = run(["fit", str(_data(tmp_path)), "--device", "example", "--free",
+                        "field.b_y", "--no-profile"], capsys)  # fmt: skip
+    assert code == 0
+    line = next(x for x in out.splitlines() if "field.b_y =" in x)
+    value = float(line.split("=")[1].split()[0])
+    # the data are the example's own speeds (b_y = 4 mT) with 2 % noise: 4 mT to a few %
+    assert line.split("=")[1].split()[1] == "mT" and abs(value - 4.0) < 0.2

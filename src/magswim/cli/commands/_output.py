@@ -263,3 +263,13 @@ def quantity(value: float | None, unit: tuple[str, float], digits: int = 4) -> s
         return "n/a"
     name, scale = unit
     return f"{value / scale:.{digits}g} {name}"
+
+
+def text_unit(unit: str, device) -> tuple[str, float]:  # noqa: ANN001
+    """The text unit of a device parameter in SI ``unit``: lengths in the device's length unit
+    (um), fields in its field unit (mT), other units as they are (``N m``, ``A m^2``, ``Hz``)."""
+    if unit == "m":
+        return length_unit(device.links[0].length)
+    if unit == "T":
+        return field_unit(device.field.b_x)
+    return unit, 1.0

@@ -14,7 +14,7 @@ from magswim.cli.commands._device import (
     parameter_list,
     tolerances_from,
 )
-from magswim.cli.commands._output import SOLVED_DIGITS, length_unit, quantity
+from magswim.cli.commands._output import SOLVED_DIGITS, length_unit, quantity, text_unit
 
 NAME = "design"
 HELP = "optimise a device for speed (exact model, bounds, frequency, robust to tolerances)"
@@ -88,9 +88,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"optimum of {', '.join(vary)} ({res.evaluations} exact solves):")
     for k, v in res.values.items():
+        name, s = text_unit(res.units[k], device)  # um, mT for a micro-swimmer
         print(
-            f"  {k} = {v:.6g} {res.units[k]}   "
-            f"(dV/dp = {res.gradient[k]:.3g} (m/s)/({res.units[k]}))"
+            f"  {k} = {v / s:.6g} {name}   "
+            f"(dV/dp = {res.gradient[k] * s:.3g} (m/s)/({name or '1'}))"
         )
     lu = length_unit(device.links[0].length)
 

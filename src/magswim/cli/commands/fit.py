@@ -11,7 +11,7 @@ from magswim.cli.commands._device import (
     parameter_help,
     parameter_list,
 )
-from magswim.cli.commands._output import SOLVED_DIGITS
+from magswim.cli.commands._output import SOLVED_DIGITS, text_unit
 
 NAME = "fit"
 HELP = "fit device parameters to measured speeds (exact model, intervals, identifiability)"
@@ -88,9 +88,10 @@ def run(args: argparse.Namespace) -> int:
     w = "weighted by the given errors" if res.weighted else "errors estimated from the scatter"
     print(f"fit of {len(free)} parameter(s) to {data.frequency.size} points ({w})")
     for p in res.parameters.values():
+        name, s = text_unit(p.unit, device)  # um, mT for a micro-swimmer's lengths and fields
         print(
-            f"  {p.path} = {p.value:.6g} {p.unit}  (stderr {p.stderr:.2g}; "
-            f"95 % interval [{p.ci95[0]:.6g}, {p.ci95[1]:.6g}], {p.ci_method})"
+            f"  {p.path} = {p.value / s:.6g} {name}  (stderr {p.stderr / s:.2g}; "
+            f"95 % interval [{p.ci95[0] / s:.6g}, {p.ci95[1] / s:.6g}], {p.ci_method})"
         )
     print(f"chi2 = {res.chi2:.4g}, dof = {res.dof}, reduced chi2 = {res.reduced_chi2:.3g}")
     if res.identifiable:
