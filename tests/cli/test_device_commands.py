@@ -116,7 +116,7 @@ BAD = [
     (["curve", "--device", "exampel"], "did you mean 'example'"),
     (["fit", "{data}", "--device", "example", "--free", ""], "--free"),
     (["fit", "{tmp}/none.csv", "--device", "example", "--free", "joint1.stiffness"], "data"),
-    (["fit", "{bad}", "--device", "example", "--free", "joint1.stiffness"], "row 2"),
+    (["fit", "{bad}", "--device", "example", "--free", "joint1.stiffness"], "line 2"),
     (["design", "--device", "example", "--vary", "frequency", "--bounds", "frequency=9"], "LO:HI"),
     (
         [

@@ -90,7 +90,7 @@ def test_parameter_without_effect_is_not_identifiable():
 @pytest.mark.parametrize(
     "rows, match",
     [
-        ("frequency_Hz,speed_um_per_s\n1,abc\n2,3\n", "row 2 speed_um_per_s"),
+        ("frequency_Hz,speed_um_per_s\n1,abc\n2,3\n", "line 2 speed_um_per_s"),
         ("frequency_Hz,speed_um_per_s\n-1,2\n2,3\n", "frequency_Hz"),
         ("frequency_Hz,speed_um_per_s\n0,2\n2,3\n", "frequency_Hz"),
         ("frequency_Hz,speed_um_per_s\n2,2\n2,3\n", "duplicated"),
@@ -117,3 +117,157 @@ def test_bad_fit_requests(tmp_path):
     f.write_text("frequency_Hz,speed_um_per_s,speed_err_um_per_s\n1,2,0.1\n2,3,0.1\n")
     got = read_speed_csv(f)
     assert got.speed.tolist() == pytest.approx([2e-6, 3e-6]) and got.error is not None
+
+
+# ---------------------------------------------------------------- honesty (issue 21, item 2)
+F6 = np.array([2.0, 4.0, 8.0, 16.0, 32.0, 64.0])
+BOTH = ["joint1.stiffness", "link2.magnetic_moment"]
+
+
+def _speeds(stiffness, f=F6):
+    return device_curve(load_device("example").with_values({"joint1.stiffness": stiffness}), f)
+
+
+def test_noise_free_fit_returns_the_truth_within_its_interval():
+    # before: 2.99185e-17 with [2.98293e-17, 2.99831e-17] (least_squares stopped at its gtol on
+    # residuals of 1e-6 m/s); the data are the model's own speeds, so the truth is exact
+    v = _speeds(3e-17).V_m_per_s
+    start = load_device("example").with_values({"joint1.stiffness": 2e-17})
+    res = fit_device(start, SpeedData(F6, v), BOTH)
+    p = res.parameters["joint1.stiffness"]
+    # the periodic solver's speeds are accurate to ~1e-10 relative: 1e-6 is the issue's bar
+    assert p.value == pytest.approx(3e-17, rel=1e-6)
+    assert p.ci95[0] <= 3e-17 * (1 + 1e-9) and 3e-17 * (1 - 1e-9) <= p.ci95[1]
+    assert res.parameters["link2.magnetic_moment"].value == pytest.approx(1e-14, rel=1e-6)
+    assert res.warnings == ()
+
+
+def test_fit_without_error_column_moves_to_the_truth():
+    # the issue's case: truth 1.6e-17, start 4e-17, no error column; before, the fit returned
+    # the start (4e-17) with the interval [-9.5e-17, 1.75e-16]
+    v = _speeds(1.6e-17).V_m_per_s
+    meas = v * (1 + 0.02 * np.random.default_rng(2).standard_normal(v.size))
+    start = load_device("example").with_values({"joint1.stiffness": 4e-17})
+    res = fit_device(start, SpeedData(F6, meas), BOTH)
+    p = res.parameters["joint1.stiffness"]
+    assert p.ci95[0] < 1.6e-17 < p.ci95[1] and 0 < p.ci95[0]
+    # 2 % noise on 6 points: within 15 % (the interval's half-width here is about 20 %)
+    assert p.value == pytest.approx(1.6e-17, rel=0.15)
+    # the estimated error is the scatter: rms residual over n - p degrees of freedom (by hand)
+    rss = float(np.sum((res.fitted_speed - meas) ** 2))
+    assert res.sigma == pytest.approx(np.sqrt(rss / res.dof), rel=1e-9)
+    assert 0.005 < res.sigma / np.mean(v) < 0.05  # of the size of the 2 % noise
+
+
+def test_poor_fit_and_far_moves_are_warned():
+    v = _speeds(1.875e-17).V_m_per_s
+    meas = v * (1 + 0.05 * np.random.default_rng(4).standard_normal(v.size))
+    # errors 10 times too small: chi2 ~ 100 dof, far above its 99 % quantile (13.3 for dof 5)
+    res = fit_device(load_device("example"), SpeedData(F6, meas, 0.005 * v), ["joint1.stiffness"])
+    assert res.reduced_chi2 > 10
+    assert any(w.startswith("poor fit") and "99 %" in w for w in res.warnings)
+    # a start 300 times too small: the fit gets there, and says it moved 2.5 decades
+    start = load_device("example").with_values({"joint1.stiffness": 1.875e-17 / 300})
+    res = fit_device(start, SpeedData(F6, v, 0.02 * v), ["joint1.stiffness"], profile=False)
+    assert res.parameters["joint1.stiffness"].value == pytest.approx(1.875e-17, rel=1e-6)
+    assert any("decades from its start" in w for w in res.warnings)
+
+
+def test_search_bound_and_identifiability_are_warned():
+    v = _speeds(1.875e-17).V_m_per_s
+    # a start 1e5 below the truth: the search box (a factor 1e4) ends before the truth
+    start = load_device("example").with_values({"joint1.stiffness": 1.875e-22})
+    res = fit_device(start, SpeedData(F6, v, 0.02 * v), ["joint1.stiffness"], profile=False)
+    assert any("search bound" in w for w in res.warnings)
+    res = fit_device(
+        load_device("example"),
+        SpeedData(F6, v * 1.01),
+        ["joint1.stiffness", "fluid.viscosity"],
+        profile=False,
+    )
+    assert any("not separately identifiable" in w for w in res.warnings)
+    js = res.as_json()
+    assert js["warnings"] == list(res.warnings) and js["sigma_m_per_s"] == res.sigma
+
+
+def test_optimiser_status_is_checked(monkeypatch):
+    from magswim.design import fit
+    from magswim.errors import NumericalError
+
+    monkeypatch.setattr(fit, "MAX_EVALUATIONS", 1)  # least_squares stops at max_nfev: status 0
+    v = _speeds(1.875e-17).V_m_per_s
+    start = load_device("example").with_values({"joint1.stiffness": 4e-17})
+    with pytest.raises(NumericalError, match="did not converge"):
+        fit_device(start, SpeedData(F6, v), ["joint1.stiffness"])
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("frequency_Hz,speed_um_per_s\n1,2,3\n2,3\n", "line 2=.*must be 2 cells.*3 found"),
+        ("frequency_Hz,speed_um_per_s\n1,2\n2\n", "line 3"),
+        ("frequncy_Hz,speed_um_per_s\n1,2\n", "columns found: frequncy_Hz, speed_um_per_s"),
+        ("frequency_Hz,speed_um_per_s,speed_err_um_per_s\n1,2,1e-300\n2,3,1\n", "speed_err"),
+        ("frequency_Hz,speed_um_per_s\n1,1e300\n2,3\n", "speed_um_per_s"),
+        ("frequency_Hz,speed_um_per_s,speed_err_um_per_s\n1,2,1e300\n2,3,1\n", "speed_err"),
+    ],
+)
+def test_reader_refuses_with_a_reason(tmp_path, text, match):
+    f = tmp_path / "d.csv"
+    f.write_text(text)
+    with pytest.raises(ParameterError, match=match):
+        read_speed_csv(f)
+
+
+def test_reader_bom_and_limits(tmp_path):
+    from magswim.design import fit
+
+    f = tmp_path / "bom.csv"
+    f.write_bytes(b"\xef\xbb\xbffrequency_Hz,speed_um_per_s\r\n1,2\r\n\r\n2,3\r\n")
+    got = read_speed_csv(f)  # a spreadsheet's UTF-8 with a byte-order mark and CRLF
+    assert got.frequency.tolist() == [1.0, 2.0] and got.speed == pytest.approx([2e-6, 3e-6])
+    rows = tmp_path / "rows.csv"
+    rows.write_text("frequency_Hz,speed_um_per_s\n" + "".join(f"{i + 1},1\n" for i in range(1001)))
+    with pytest.raises(ParameterError, match="at most 1000 data rows"):
+        read_speed_csv(rows)
+    big = tmp_path / "big.csv"
+    big.write_text("frequency_Hz,speed_um_per_s\n" + "1" * (fit.MAX_BYTES + 1))
+    with pytest.raises(ParameterError, match="bytes"):
+        read_speed_csv(big)
+    with pytest.raises(ParameterError, match="not a regular file"):
+        read_speed_csv("/dev/zero")
+    with pytest.raises(ParameterError, match="no such file"):
+        read_speed_csv(tmp_path / "none.csv")
+
+
+def _coverage(n_sets, free, profile):
+    """Counts of 95 % intervals covering the truth over ``n_sets`` data sets of the example
+    device with 3 % Gaussian noise, with the error column (weighted) and without."""
+    v = device_curve(load_device("example"), FREQ).V_m_per_s
+    guess = {"joint1.stiffness": 3e-17, "link2.magnetic_moment": 0.7e-14}
+    start = load_device("example").with_values({p: guess[p] for p in free})
+    counts = {(w, p): 0 for w in (True, False) for p in free}
+    for k in range(n_sets):
+        meas = v * (1 + 0.03 * np.random.default_rng(1000 + k).standard_normal(v.size))
+        for w in (True, False):
+            res = fit_device(start, SpeedData(FREQ, meas, 0.03 * v if w else None), free,
+                             profile=profile)  # fmt: skip
+            for p in free:
+                lo, hi = res.parameters[p].ci95
+                counts[(w, p)] += lo <= TRUE[p] <= hi
+    return counts
+
+
+def test_interval_coverage_small():
+    # 12 data sets, one parameter: a binomial(12, 0.95) count is >= 10 with probability 0.98
+    # (seeds fixed, not chosen; docs/fitting.md has the 40-set study)
+    counts = _coverage(12, ["joint1.stiffness"], profile=True)
+    assert all(c >= 10 for c in counts.values()), counts
+
+
+@pytest.mark.slow
+def test_interval_coverage_forty_data_sets():
+    # the issue's study: 40 data sets with 3 % noise, two free parameters, profile intervals;
+    # binomial(40, 0.95) lies in 34..40 with probability 0.99
+    counts = _coverage(40, list(TRUE), profile=True)
+    assert all(34 <= c <= 40 for c in counts.values()), counts

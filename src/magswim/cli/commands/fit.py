@@ -23,7 +23,11 @@ intervals (profile likelihood), chi^2, degrees of freedom, the correlation matri
 the parameters are separately identifiable (if not, which combination the data determine).
 
 DATA is a CSV file with columns frequency_Hz, speed_um_per_s and optional speed_err_um_per_s
-(then the fit is weighted by 1/err^2; without errors, the errors are estimated from the scatter).
+(then the fit is weighted by 1/err^2; without errors, one error for every point is estimated
+from the scatter, sigma^2 = sum of squared residuals / (n - p), and the intervals use Student's
+t with n - p degrees of freedom). At most 1000 rows and 1 MB. Warnings (text and JSON) flag a
+poor fit (chi2 above its 99 % quantile, with errors given), a parameter at its search bound or
+moved more than 2 decades from its start, and parameters the data cannot separate.
 NAMES are comma-separated parameter paths, 1-based, link1 being the rear link:
 link2.magnetic_moment, links.c_t (every link), joint1.stiffness, field.b_y, fluid.viscosity.
 
@@ -93,18 +97,19 @@ def run(args: argparse.Namespace) -> int:
             f"  {p.path} = {p.value / s:.6g} {name}  (stderr {p.stderr / s:.2g}; "
             f"95 % interval [{p.ci95[0] / s:.6g}, {p.ci95[1] / s:.6g}], {p.ci_method})"
         )
-    print(f"chi2 = {res.chi2:.4g}, dof = {res.dof}, reduced chi2 = {res.reduced_chi2:.3g}")
-    if res.identifiable:
-        if len(free) > 1:
-            print("correlation:")
-            for name, row in zip(free, res.correlation, strict=True):
-                print(f"  {name:28s} " + " ".join(f"{c:+.3f}" for c in row))
+    if res.weighted:
+        print(f"chi2 = {res.chi2:.4g}, dof = {res.dof}, reduced chi2 = {res.reduced_chi2:.3g}")
     else:
         print(
-            "WARNING: the free parameters are not separately identifiable from these data; "
-            f"they determine only {'; '.join(res.combinations)} and leave "
-            f"{'; '.join(res.free_directions)} free (exponents of relative changes)"
+            f"speed error estimated from the scatter: sigma = {res.sigma * 1e6:.4g} um/s "
+            f"(rms residual over dof = {res.dof}; chi2 = dof by construction)"
         )
+    if res.identifiable and len(free) > 1:
+        print("correlation:")
+        for name, row in zip(free, res.correlation, strict=True):
+            print(f"  {name:28s} " + " ".join(f"{c:+.3f}" for c in row))
+    for w in res.warnings:
+        print(f"WARNING: {w}")
     for p in files:
         print(f"wrote {p}")
     return 0
