@@ -148,6 +148,21 @@ def test_bad_device_file_is_one_line(tmp_path, capsys, name):
             ],
             "--vary",
         ),  # fmt: skip
+        (
+            [
+                "sweep",
+                "--device",
+                "example",
+                "--frequency",
+                "1",
+                "--vary",
+                "joint1.stifness=1e-17",
+                "--out",
+                "x.nc",
+            ],
+            "did you mean 'joint1.stiffness'",
+        ),  # fmt: skip
+        (["gait", "--device", "missing.toml"], "no such file: missing.toml"),
     ],
 )
 def test_bad_unit_flags(tmp_path, capsys, monkeypatch, argv, word):

@@ -215,7 +215,12 @@ def _device_axes(args: argparse.Namespace) -> tuple[dict[str, object], object]:
         raise ParameterError("--vary", "field.b_x and field.b_y", "at most one of the two")
     for path, text in varied.items():
         if path not in DEVICE_AXES:
-            raise ParameterError("--vary", path, f"one of {', '.join(DEVICE_AXES)}")
+            from magswim.parameters.device import did_you_mean
+
+            raise ParameterError(
+                "--vary", path, f"one of {', '.join(DEVICE_AXES)}",
+                did_you_mean(path, list(DEVICE_AXES)),
+            )  # fmt: skip
         vals = value_range(text, f"--vary {path}", lambda v, p=path: si_value(p, v, "--vary"))
         if path == "field.b_y":
             vals = vals / d.field.b_x
