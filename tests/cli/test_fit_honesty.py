@@ -54,7 +54,7 @@ def test_fit_without_errors_moves_to_the_truth(tmp_path, capsys):
     assert 0.005 < js["sigma_m_per_s"] / 6e-6 < 0.05 and js["warnings"] == []
     code, out, _ = run(["fit", str(data), "--device", str(guess), "--free", "joint1.stiffness"],
                        capsys)  # fmt: skip
-    assert "estimated from the scatter: sigma = " in out
+    assert "estimated from the scatter: sigma = " in out and "\u00b5m/s" in out
 
 
 def test_poor_fit_is_warned_in_text_and_json(tmp_path, capsys):

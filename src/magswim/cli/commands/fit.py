@@ -101,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"chi2 = {res.chi2:.4g}, dof = {res.dof}, reduced chi2 = {res.reduced_chi2:.3g}")
     else:
         print(
-            f"speed error estimated from the scatter: sigma = {res.sigma * 1e6:.4g} um/s "
+            f"speed error estimated from the scatter: sigma = {res.sigma * 1e6:.4g} \u00b5m/s "
             f"(rms residual over dof = {res.dof}; chi2 = dof by construction)"
         )
     if res.identifiable and len(free) > 1:
