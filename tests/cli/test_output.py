@@ -211,3 +211,14 @@ def test_rounding_rules():
     assert _output.zero_small([0.46, -1.49e-16, 0.08]) == [0.46, 0.0, 0.08]
     assert _output.exact(9.999999999999999e-06, converted=True) == 1e-05  # "10 um"
     assert _output.tidy({"a": _output.Exact(0.1 + 0.2)}, 10) == {"a": 0.30000000000000004}
+
+
+def test_every_command_with_json_is_checked():
+    # a new command with --json must join RUNS (and so the convention's checks)
+    import argparse
+
+    from magswim.cli.main import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    with_json = {name for name, p in sub.choices.items() if "--json" in p._option_string_actions}
+    assert with_json == {argv[0] for argv in RUNS.values()}
