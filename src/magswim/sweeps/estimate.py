@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from magswim.errors import ParameterError
@@ -75,8 +74,3 @@ def _size(b: float) -> str:
             return f"{b:.0f} {unit}" if unit == "B" else f"{b:.3g} {unit}"
         b /= 1000
     return f"{b:.3g} PB"  # pragma: no cover
-
-
-def grid_size(sizes: list[int]) -> int:
-    """Number of points of a grid with these axis lengths (exact integer)."""
-    return math.prod(int(n) for n in sizes)
