@@ -129,3 +129,38 @@ def test_interrupted_before_the_store_exists_says_so_and_resume_starts(tmp_path,
     assert not [p.name for p in tmp_path.iterdir()]  # nothing left behind, no temporary
     resumed = sweep(out=out, resume=True, **kw)
     assert resumed.attrs["points_computed"] == 6
+
+
+def test_ctrl_c_at_start_up_and_resume_agree(tmp_path):
+    """Issue 21: "0 of 3,000 points saved in X.nc.zarr; rerun the same command with --resume",
+    then --resume refused ("nothing there"). A real ``.nc`` sweep stopped as soon as its working
+    store appears: the line says where the points are, and --resume continues from there."""
+    out = tmp_path / "x.nc"
+    cmd = [sys.executable, "-m", "magswim.cli.main", "sweep", "--alpha", "1:20:30",
+           "--omega", "0.01:100:100:log", "--out", str(out), "--workers", "2",
+           "--chunk-size", "20", "--no-progress"]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)  # fmt: skip
+    store = tmp_path / "x.nc.zarr"
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and proc.poll() is None and not store.exists():
+            time.sleep(0.01)
+        assert proc.poll() is None, "the sweep finished before it could be interrupted"
+        os.killpg(proc.pid, signal.SIGINT)
+        _, stderr = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130 and len(stderr.strip().splitlines()) == 1, stderr
+    if "before anything was saved" in stderr:  # stopped while its store was being claimed
+        saved = 0
+    else:
+        saved = int(open_sweep(store)["done"].sum())
+        assert f"{saved:,} of 3,000 points saved in {store}" in stderr and "--resume" in stderr
+    assert not out.exists()
+    kw = dict(alpha=np.linspace(1, 20, 30), beta=0.0, eps=0.4,
+              omega=np.geomspace(0.01, 100, 100), chunk_size=20, n_workers=2)  # fmt: skip
+    resumed = sweep(out=out, resume=True, **kw)
+    assert resumed.attrs["points_computed"] == 3000 - saved and int(resumed["done"].sum()) == 3000

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from magswim.errors import ParameterError
-from magswim.sweeps import sweep
+from magswim.sweeps import open_sweep, sweep
 from magswim.sweeps.grid import Grid
 from magswim.sweeps.store import Store
 from magswim.sweeps.target import Target
@@ -45,7 +45,10 @@ def test_a_netcdf_sweep_claims_its_store_and_takes_a_claim_over(tmp_path):
         assert t.saved_in() == str(tmp_path / "x.nc.zarr")
     finally:
         s.close()
-    # the claim of a killed sweep: --resume starts in it, saying nothing was saved
+    with pytest.raises(ParameterError, match="nothing saved"):
+        open_sweep(tmp_path / "x.nc.zarr")
+    # the claim of a killed sweep: the same command (with or without --resume) starts in it
+    assert Target.of(tmp_path / "x.nc", False, False).resume
     again = Target.of(tmp_path / "x.nc", True, False)
     s = again.open(GRID, "sid", {}, notes.append, claim=True)
     try:

@@ -313,11 +313,11 @@ class _Run:
     def _save_pending(self) -> None:
         """A claimed store gets its arrays and the chunks so far in the NetCDF file only."""
         store = self.store
-        if not isinstance(store, Store) or not store.claimed or self.nc is None:
+        if not isinstance(store, Store) or not store.claimed:
             return
-        store.materialize()
+        store.materialize()  # even with no chunk: what --resume then finds is a store
         for k in self.pending:
-            store.write(k, self.nc.read(k))
+            store.write(k, self.nc.read(k))  # type: ignore[union-attr]
         self.pending.clear()
 
     def _finish_files(self) -> None:

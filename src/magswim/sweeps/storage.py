@@ -276,6 +276,12 @@ def is_store(path: Path) -> bool:
     return path.is_dir() and (path / "zarr.json").is_file()
 
 
+def is_claim(path: Path) -> bool:
+    """Whether ``path`` is a store only claimed (:meth:`~magswim.sweeps.store.Store.claim`):
+    its root metadata, no array, nothing saved."""
+    return is_store(path) and not (path / "chunk_checksum" / "zarr.json").is_file()
+
+
 def open_sweep(path: str | Path, *, sweep_id: str | None = None) -> xr.Dataset:
     """Open a sweep: a Zarr store (lazily: values are read when used) or a NetCDF file (loaded).
 
@@ -288,6 +294,10 @@ def open_sweep(path: str | Path, *, sweep_id: str | None = None) -> xr.Dataset:
     import xarray as xr
 
     path = Path(path)
+    if is_claim(path):
+        raise ParameterError(
+            "out", str(path), "a sweep with saved points", "nothing saved in it yet: rerun it"
+        )
     try:
         if path.is_dir():
             ds = xr.open_zarr(path, consolidated=False, chunks=None, zarr_format=3)

@@ -11,7 +11,7 @@ from pathlib import Path
 from magswim.errors import ParameterError
 from magswim.sweeps.grid import Grid
 from magswim.sweeps.netcdf import NetcdfFile
-from magswim.sweeps.storage import MemoryResult, is_store
+from magswim.sweeps.storage import MemoryResult, is_claim, is_store
 from magswim.sweeps.store import Store, check_target, clean_stale
 
 
@@ -48,7 +48,9 @@ class Target:
             raise ParameterError(
                 "out", str(store), "a sweep store directory (it is a directory holding no sweep)"
             )
-        if resume:
+        if is_claim(store):
+            t.resume = True  # a start-up stopped before anything was saved: nothing to lose
+        if t.resume:
             if kind_nc == "file" and not is_store(store):
                 t.finished = nc  # an exported sweep: checked to be the same one, nothing to do
             return t  # a store to continue, or nothing saved there yet: the sweep starts
