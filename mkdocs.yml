@@ -24,6 +24,7 @@ nav:
   - "Output: JSON and CSV": output.md
   - The model: model.md
   - Theory: theory.md
+  - Branches and bifurcations: continuation.md
   - Sweeps: sweeps.md
   - Performance: performance.md
   - Reliability: reliability.md
@@ -37,6 +38,7 @@ nav:
       - gait: api/gait.md
       - theory: api/theory.md
       - design: api/design.md
+      - continuation: api/continuation.md
       - sweeps: api/sweeps.md
       - plotting: api/plotting.md
       - paper: api/paper.md

@@ -22,6 +22,17 @@ RUNS = {
     "theory-device": ["theory", "--device", "example", "--frequency", "14.6Hz"],
     "optimize": ["optimize", "--case", "II"],
     "devices": ["devices"],
+    "branch": [
+        "branch",
+        "--alpha=-2.46",
+        "--beta",
+        "0.186",
+        "--omega",
+        "0.2417",
+        "--vary",
+        "eps=0.28:0.29",
+        "--quiet",
+    ],  # fmt: skip
     "curve": ["curve", "--device", "example", "--frequency", "5,10,20"],
     "waveform": ["waveform", "--device", "example", "--harmonics", "2", "--max-field", "3 mT"],
     "simulate": ["simulate", "--periods", "1", "--points", "11", "--no-plot", "--out", "{tmp}/s"],

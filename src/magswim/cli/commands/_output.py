@@ -104,6 +104,13 @@ PLAIN_NAMES = frozenset(
         "points_done",
         "points_computed",
         "chunks_recomputed",
+        # magswim branch: the varied parameter's value, multipliers as [re, im], counts
+        "value",
+        "multipliers",
+        "range",
+        "branch",
+        "newton_solves",
+        "newton_iterations",
         # the parts of a complex number
         "real",
         "imag",

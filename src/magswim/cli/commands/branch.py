@@ -1,0 +1,211 @@
+"""``magswim branch``: the branch of periodic gaits in one parameter, with its bifurcations."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from magswim.cli.commands._common import finite_float, positive_float, print_json
+from magswim.cli.commands._output import SOLVED_DIGITS, exact
+
+NAME = "branch"
+HELP = "continue a gait in one parameter: its stability and bifurcations"
+DESCRIPTION = """\
+Follow the periodic gait of the two-link swimmer (the paper's field b_x (1, eps sin omega t)) in
+one dimensionless parameter by pseudo-arclength continuation, with the Floquet multipliers at every
+point, and locate its bifurcations (fold, symmetry-breaking pitchfork, branch point, period
+doubling, Neimark-Sacker). The branches that bifurcate at pitchforks are followed too.
+
+The start is the given value of the varied parameter, or the range's lower end. --json keys:
+points (value of the varied parameter, X_norm = X/(eps^2 l), V_norm, Y_norm, stable, symmetric,
+multipliers as [re, im], branch), bifurcations (type, parameter, value, multipliers). --out DIR
+writes branch.png/.pdf (the diagram: stable solid, unstable dashed, bifurcations named),
+multipliers.png/.pdf and branch.csv.
+
+examples:
+  magswim branch --alpha=-2.46 --beta 0.186 --omega 0.24174366589426918 --vary eps=0.05:0.6
+  magswim branch --alpha 5 --beta 0 --eps 0.4 --vary omega=1:4 --json
+"""
+
+PARAMS = ("alpha", "beta", "eps", "omega")
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--alpha", type=finite_float, required=True, help="alpha (eq. 5)")
+    parser.add_argument("--beta", type=finite_float, required=True, help="beta = h1/h2")
+    parser.add_argument("--eps", type=positive_float, default=None, help="field amplitude eps")
+    parser.add_argument("--omega", type=positive_float, default=None, help="omega t_m")
+    parser.add_argument(
+        "--vary",
+        required=True,
+        metavar="NAME=LOW:HIGH",
+        help=f"the parameter ({', '.join(PARAMS)}) and its range, e.g. eps=0.05:0.6",
+    )
+    parser.add_argument("--max-step", type=positive_float, default=0.05, help="largest step")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--out", type=Path, default=None, help="directory for figures and CSV")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    parser.set_defaults(func=run)
+
+
+def _parse_vary(text: str) -> tuple[str, float, float]:
+    from magswim.errors import ParameterError
+
+    name, sep, rng = text.partition("=")
+    name = name.strip()
+    if name not in PARAMS:
+        raise ParameterError("--vary", text, f"NAME=LOW:HIGH with NAME one of {PARAMS}")
+    lo_s, sep2, hi_s = rng.partition(":")
+    try:
+        lo, hi = float(lo_s), float(hi_s)
+    except ValueError:
+        raise ParameterError("--vary", text, "NAME=LOW:HIGH with numbers LOW < HIGH") from None
+    if not (sep and sep2 and np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ParameterError("--vary", text, "NAME=LOW:HIGH with numbers LOW < HIGH")
+    return name, lo, hi
+
+
+def _multipliers(mu: np.ndarray) -> list[list[float]]:
+    return [[float(m.real), float(m.imag)] for m in mu]
+
+
+def run(args: argparse.Namespace) -> int:
+    from magswim.continuation import gait_branch, gait_measures
+    from magswim.errors import ParameterError
+
+    name, lo, hi = _parse_vary(args.vary)
+    values = {"alpha": args.alpha, "beta": args.beta, "eps": args.eps, "omega": args.omega}
+    for key in ("eps", "omega"):
+        if values[key] is None and key != name:
+            raise ParameterError(f"--{key}", None, "given (or varied with --vary)")
+    if values[name] is None:
+        values[name] = lo
+    elif not lo <= values[name] <= hi:
+        raise ParameterError(f"--{name}", values[name], f"inside the --vary range [{lo}, {hi}]")
+
+    def progress(line: str) -> None:
+        if not args.quiet:
+            print(f"magswim branch: {line}", file=sys.stderr, flush=True)
+
+    br = gait_branch(**values, vary=name, span=(lo, hi), max_step=args.max_step, progress=progress)
+    fixed = {k: v for k, v in values.items()}
+    rows = []
+    for pt, bid in zip(br.points, br.branch_ids, strict=True):
+        m = gait_measures(br, pt, **fixed)
+        rows.append(
+            {
+                "value": pt.value,
+                "X_norm": m["X_norm"],
+                "V_norm": m["V_norm"],
+                "Y_norm": m["Y_norm"],
+                "stable": pt.stable,
+                "symmetric": pt.symmetric,
+                "multipliers": _multipliers(pt.multipliers),
+                "branch": bid,
+                "n_harmonics": pt.k,
+            }
+        )
+    bifs = [
+        {
+            "type": b.type,
+            "parameter": name,
+            "value": b.value,
+            "multipliers": _multipliers(b.multipliers),
+            "branch": b.branch,
+            "X_norm": gait_measures(br, b.point, **fixed)["X_norm"],
+        }
+        for b in br.bifurcations
+    ]
+    out = {
+        "alpha": exact(args.alpha),
+        "beta": exact(args.beta),
+        "eps": exact(args.eps),
+        "omega": exact(args.omega),
+        "parameter": name,
+        "range": [exact(lo), exact(hi)],
+        "points": rows,
+        "bifurcations": bifs,
+        "newton_solves": br.newton_solves,
+        "newton_iterations": br.newton_iterations,
+    }
+    if args.out is not None:
+        _write_outputs(args.out, name, rows, bifs)
+    if args.json:
+        print_json(NAME, out, digits=SOLVED_DIGITS)
+        return 0
+    print(f"branch in {name} over [{lo:g}, {hi:g}]: {len(rows)} points, {br.newton_solves} solves")
+    for b in bifs:
+        mods = ", ".join(f"{abs(complex(*m)):.6g}" for m in b["multipliers"])
+        print(f"  {b['type']} at {name} = {b['value']:.10g} (|multipliers| {mods})")
+    if not bifs:
+        print("  no bifurcation in the range")
+    return 0
+
+
+def _segments(rows: list[dict]):  # noqa: ANN202
+    """Runs of consecutive points of one branch with one stability."""
+    run: list[dict] = []
+    for r in rows:
+        if run and (r["branch"] != run[-1]["branch"] or r["stable"] != run[-1]["stable"]):
+            if r["branch"] == run[-1]["branch"]:
+                yield run + [r]
+            else:
+                yield run
+            run = [r] if r["branch"] != run[-1]["branch"] else [r]
+            continue
+        run.append(r)
+    if run:
+        yield run
+
+
+def _write_outputs(out: Path, name: str, rows: list[dict], bifs: list[dict]) -> None:
+    from magswim.plotting.style import new_figure, save
+
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "branch.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["branch", "value", "X_norm", "V_norm", "Y_norm", "stable", "mu_max_abs"])
+        for r in rows:
+            mu = max(abs(complex(*m)) for m in r["multipliers"])
+            w.writerow(
+                [r["branch"], r["value"], r["X_norm"], r["V_norm"], r["Y_norm"], r["stable"], mu]
+            )
+    fig, axes = new_figure(width=5.0, height=3.4)
+    ax = axes[0, 0]
+    for seg in _segments(rows):
+        x = [r["value"] for r in seg]
+        y = [r["X_norm"] for r in seg]
+        ls = "-" if seg[0]["stable"] else "--"
+        ax.plot(x, y, ls, color=f"C{seg[0]['branch'] % 10}", lw=1.4)
+    for b in bifs:
+        ax.plot(b["value"], b["X_norm"], "o", color="k", ms=4)
+        ax.annotate(
+            b["type"].replace("_", " "),
+            (b["value"], b["X_norm"]),
+            textcoords="offset points",
+            xytext=(4, 6),
+            fontsize=7,
+        )
+    ax.set_xlabel(name)
+    ax.set_ylabel(r"$X/(\varepsilon^2 l)$")
+    ax.set_title("stable solid, unstable dashed", fontsize=8)
+    save(fig, out / "branch.png")
+    fig, axes = new_figure(width=5.0, height=3.4)
+    ax = axes[0, 0]
+    for bid in sorted({r["branch"] for r in rows}):
+        sel = [r for r in rows if r["branch"] == bid]
+        x = [r["value"] for r in sel]
+        mu = np.array([sorted((abs(complex(*m)) for m in r["multipliers"]), reverse=True)
+                       for r in sel])  # fmt: skip
+        ax.semilogy(x, mu[:, 0], ".-", color=f"C{bid % 10}", label=f"branch {bid}")
+    ax.axhline(1.0, color="k", lw=0.6)
+    for b in bifs:
+        ax.axvline(b["value"], color="0.6", lw=0.6, ls=":")
+    ax.set_xlabel(name)
+    ax.set_ylabel(r"largest $|\mu|$")
+    ax.legend(fontsize=7)
+    save(fig, out / "multipliers.png")

@@ -1,0 +1,162 @@
+"""Branches of the two-link swimmer's planar gaits in one dimensionless parameter.
+
+:func:`gait_branch` continues the periodic gait of the paper's swimmer (field ``b_x (1, eps sin
+omega t)``) in one of ``alpha``, ``beta``, ``eps``, ``omega`` with
+:func:`~magswim.continuation.branch.continue_branch`, from the orbit that
+:func:`~magswim.solvers.periodic.periodic_orbit` finds at the start; :func:`gait_measures` gives
+``X_norm = X/(eps^2 l)`` and ``V_norm`` along it. :func:`straight_state_loss` locates where the
+straight state itself loses stability as ``eps -> 0`` (the boundary of eq. 5).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from magswim.continuation.branch import Branch, BranchPoint, continue_branch
+from magswim.errors import ParameterError, SolverStatus
+from magswim.model.chain import ChainModel
+from magswim.model.shape_dynamics import shape_dynamics
+from magswim.solvers.periodic import periodic_orbit
+from magswim.solvers.periodic.collocation import nodes_from_coefficients, phases
+
+#: The parameters a gait branch may vary.
+PARAMETERS = ("alpha", "beta", "eps", "omega")
+
+
+def _check_vary(vary: str) -> str:
+    if vary not in PARAMETERS:
+        raise ParameterError("vary", vary, f"one of {PARAMETERS}")
+    return vary
+
+
+def gait_family(*, alpha: float, beta: float, eps: float, omega: float, vary: str) -> Callable:
+    """``p -> ShapeDynamics`` of the two-link swimmer with ``vary`` set to ``p`` (the others
+    fixed)."""
+    vary = _check_vary(vary)
+    fixed = {"alpha": alpha, "beta": beta, "eps": eps, "omega": omega}
+
+    def family(p: float):  # noqa: ANN202
+        values = {**fixed, vary: float(p)}
+        return shape_dynamics(ChainModel.dimensionless(**values))
+
+    return family
+
+
+def gait_branch(
+    *,
+    alpha: float,
+    beta: float,
+    eps: float,
+    omega: float,
+    vary: str,
+    span: tuple[float, float],
+    **options,
+) -> Branch:
+    """The branch of gaits through ``(alpha, beta, eps, omega)`` in ``vary`` over ``span``.
+
+    Parameters
+    ----------
+    alpha, beta, eps, omega
+        The start (the paper's dimensionless parameters); ``vary``'s value must lie in ``span``.
+    vary
+        One of :data:`PARAMETERS`.
+    span
+        ``(low, high)`` of the varied parameter.
+    **options
+        Passed to :func:`~magswim.continuation.branch.continue_branch` (``step``,
+        ``max_points``, ``progress``, ...).
+
+    Raises
+    ------
+    ParameterError
+        ``vary`` unknown, the start outside ``span``, or no gait at the start (the straight
+        state unstable, eq. 5, or the periodic solver failing there).
+    """
+    vary = _check_vary(vary)
+    start = {"alpha": alpha, "beta": beta, "eps": eps, "omega": omega}
+    lo, hi = float(min(span)), float(max(span))
+    if not lo <= start[vary] <= hi:
+        raise ParameterError(vary, start[vary], f"inside the range [{lo:g}, {hi:g}]")
+    if vary in ("eps", "omega") and lo <= 0:
+        raise ParameterError(f"{vary} range", (lo, hi), "positive values")
+    orbit = periodic_orbit(ChainModel.dimensionless(**start))
+    status = orbit.status
+    if status not in (SolverStatus.SUCCESS, SolverStatus.UNSTABLE_ORBIT):
+        raise ParameterError(
+            "start", ", ".join(f"{k}={v:g}" for k, v in start.items()), f"a gait ({status.label})"
+        )
+    k = max(int(orbit.n_harmonics), 16)
+    nodes = nodes_from_coefficients(orbit.coefficients, k)
+    family = gait_family(**start, vary=vary)
+    return continue_branch(family, nodes, start[vary], (lo, hi), parameter=vary, **options)
+
+
+def gait_measures(branch: Branch, point: BranchPoint, **fixed: float) -> dict[str, float]:
+    """``X``, ``Y`` (per cycle, [l]), ``X_norm``, ``V_norm`` of a branch point; ``fixed``: the
+    start's ``alpha, beta, eps, omega`` (the varied one is the point's value)."""
+    values = {**fixed, branch.parameter: point.value}
+    dyn = shape_dynamics(ChainModel.dimensionless(**values))
+    s = phases(point.k)
+    r = dyn.rates(s[None], point.nodes[None], velocities=True)
+    period = 2 * np.pi / float(dyn.omega[0])
+    X = period * float(np.mean(r.xdot))
+    Y = period * float(np.mean(r.ydot))
+    scale = float(dyn.length_scale()[0])
+    return {
+        "X": X,
+        "Y": Y,
+        "X_norm": X / scale,
+        "V_norm": X / period / scale,
+        "Y_norm": Y / scale,
+    }
+
+
+def straight_state_loss(
+    *, alpha: float, beta: float, vary: str, span: tuple[float, float], rtol: float = 1e-12
+) -> tuple[float, str] | None:
+    """Where the straight state loses stability as ``eps -> 0``, varying ``alpha`` or ``beta``.
+
+    The straight state ``a = 0`` of the mean field is the limit of the gait as ``eps -> 0``; its
+    Jacobian (the model's :meth:`~magswim.model.shape_contract.ShapeDynamics.straight_state`)
+    gives the exponents. Bisection on the largest real part over ``span`` (its sign must
+    differ at the ends).
+
+    Returns
+    -------
+    (value, kind) or None
+        The parameter value and ``"fold"`` (a real exponent through 0: ``det`` changes sign) or
+        ``"hopf"`` (a complex pair: ``tr`` changes sign); ``None`` if the stability does not
+        change over ``span``.
+    """
+    if vary not in ("alpha", "beta"):
+        raise ParameterError("vary", vary, "'alpha' or 'beta'")
+    fixed = {"alpha": alpha, "beta": beta}
+
+    def growth(p: float) -> tuple[float, np.ndarray]:
+        dyn = shape_dynamics(ChainModel.dimensionless(**{**fixed, vary: p}, eps=0.1, omega=1.0))
+        jac = dyn.straight_state()[0][0]
+        lam = np.linalg.eigvals(jac)
+        return float(np.max(lam.real)), lam
+
+    lo, hi = float(min(span)), float(max(span))
+    glo, ghi = growth(lo)[0], growth(hi)[0]
+    if glo * ghi > 0:
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        gm = growth(mid)[0]
+        if (gm > 0) == (glo > 0):
+            lo, glo = mid, gm
+        else:
+            hi = mid
+        if hi - lo <= rtol * max(abs(lo), abs(hi), 1e-300):
+            break
+    value = 0.5 * (lo + hi)
+    lam = growth(value)[1]
+    crit = lam[np.argmax(lam.real)]
+    return value, ("hopf" if abs(crit.imag) > 1e-6 else "fold")
+
+
+__all__ = ["PARAMETERS", "gait_branch", "gait_family", "gait_measures", "straight_state_loss"]

@@ -1,0 +1,47 @@
+"""``magswim branch``: JSON keys, the files of --out, and bad input (one line, exit 2)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from magswim.cli.commands import _output
+from magswim.cli.main import main
+
+ARGS = ["branch", "--alpha=-2.46", "--beta", "0.186", "--omega", "0.24174366589426918"]
+
+
+def test_json_and_outputs(capsys, tmp_path):
+    code = main([*ARGS, "--vary", "eps=0.28:0.29", "--json", "--quiet", "--out", str(tmp_path)])
+    assert code == 0
+    js = json.loads(capsys.readouterr().out)
+    assert js["command"] == "branch" and not _output.violations(js)
+    (bif,) = js["bifurcations"]
+    # the pitchfork of tests/continuation/test_gaits.py (checked there by the Magnus monodromy)
+    assert bif["type"] == "pitchfork" and bif["parameter"] == "eps"
+    assert 0.2867 < bif["value"] < 0.2869
+    pts = [p for p in js["points"] if p["branch"] == 0]
+    assert pts[0]["stable"] and not pts[-1]["stable"]
+    assert all(len(m) == 2 for p in pts for m in p["multipliers"])
+    for name in ("branch.png", "branch.pdf", "multipliers.png", "branch.csv"):
+        assert (tmp_path / name).stat().st_size > 0
+    header = (tmp_path / "branch.csv").read_text().splitlines()[0]
+    assert header.startswith("branch,value,X_norm,V_norm")
+
+
+@pytest.mark.parametrize(
+    "vary",
+    ["eps=0.3:0.6 --eps 0.1", "gamma=0:1", "eps=0.6:0.05", "eps=a:b"],
+)
+def test_bad_input_one_line_exit_2(capsys, vary):
+    code = main([*ARGS, "--vary", *vary.split()])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "--" in err
+
+
+def test_no_gait_at_the_start(capsys):
+    code = main(["branch", "--alpha=-8", "--beta", "0.186", "--omega", "0.24", "--vary",
+                 "eps=0.05:0.6"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and "gait" in err and len(err.strip().splitlines()) == 1
