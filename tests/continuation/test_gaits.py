@@ -76,3 +76,19 @@ def test_pitchfork_checked_by_the_marched_period_map(side):
     mu = _mu_max(eps)
     assert (growth < 1).all() if side < 0 else (growth > 1).all()
     assert growth == pytest.approx(mu, rel=2e-5)
+
+
+def test_gait_pitchfork_in_alpha_tends_to_eq_5_as_eps_goes_to_0():
+    # the gait continued in alpha loses stability where the straight state does, up to O(eps^2)
+    # (the orbit's amplitude is O(eps)): the located pitchforks at eps = 0.02 and 0.04 differ
+    # from eq. 5's alpha = -16 beta/(1 + beta) by a ratio of 4, and their Richardson
+    # extrapolation to eps = 0 leaves the O(eps^4) term, measured 1.4e-6 (bound 1e-5)
+    boundary = -16 * 0.186 / 1.186
+    found = []
+    for eps in (0.02, 0.04):
+        br = gait_branch(**EXAMPLE, eps=eps, vary="alpha", span=(-2.6, -2.46), switch=False)
+        (pf,) = br.bifurcations
+        assert pf.type == "pitchfork"
+        found.append(pf.value)
+    assert (found[1] - boundary) / (found[0] - boundary) == pytest.approx(4.0, rel=0.02)
+    assert (4 * found[0] - found[1]) / 3 == pytest.approx(boundary, abs=1e-5)
