@@ -138,3 +138,28 @@ def test_symmetry_breaking_pitchfork_and_the_switched_branch():
 def test_start_outside_the_span_is_refused():
     with pytest.raises(ValueError, match="start_value"):
         continue_branch(fold_family, np.zeros((33, 2)), 5.0, (0.5, 3.0))
+
+
+def ns_family(p):
+    # a' = B a + (sin s, 0), B = [[p - 1, -0.3], [0.3, p - 1]]: multipliers exp((p - 1 +- 0.3 i) T),
+    # T = 2 pi, a complex pair through the unit circle at p = 1 (Neimark-Sacker)
+    b = np.array([[p - 1, -0.3], [0.3, p - 1]])
+
+    def rhs(s, a, p):
+        return a @ b.T + np.stack([np.sin(s), 0 * s], axis=-1)
+
+    def jac(s, a, p):
+        return np.broadcast_to(b, a.shape + (2,)).copy()
+
+    return Toy(p, rhs, jac)
+
+
+def test_neimark_sacker_located_at_its_closed_form():
+    br = continue_branch(ns_family, np.zeros((33, 2)), 0.5, (0.0, 1.5), switch=False)
+    ns = [b for b in br.bifurcations if b.type == "neimark_sacker"]
+    assert len(ns) == 1 and ns[0].value == pytest.approx(1.0, rel=1e-8)  # closed form p = 1
+    mu = ns[0].multipliers
+    # the pair on the unit circle at the angle 0.3 T = 0.6 pi (closed form)
+    assert np.abs(mu) == pytest.approx([1.0, 1.0], abs=1e-8)
+    assert abs(np.angle(mu[0])) == pytest.approx(0.6 * np.pi, abs=1e-8)
+    assert {b.type for b in br.bifurcations} == {"neimark_sacker"}
