@@ -7,9 +7,9 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 RUNTIME_STAMP := $(VENV)/.installed-runtime
 DOCS_STAMP := $(VENV)/.installed-docs
-# `make test PYTEST_PARALLEL="-n auto --dist loadgroup"` runs pytest on every CPU (pytest-xdist);
-# tests sharing a module-scoped fixture stay together on one worker (tests/conftest.py).
-PYTEST_PARALLEL ?=
+# The test targets run pytest on every CPU (pytest-xdist); tests sharing a module-scoped fixture
+# stay together on one worker (tests/conftest.py). `make test PYTEST_PARALLEL=` runs one process.
+PYTEST_PARALLEL ?= -n auto --dist loadgroup
 
 .PHONY: demo test test-slow test-all lint format bench docs clean browser
 
