@@ -131,6 +131,64 @@ def test_issue_kinds(argv, rc, word, tmp_path):
     assert word in (out if rc == 0 else err), (argv, out, err)
 
 
+def _example_text() -> str:
+    from importlib import resources
+
+    return resources.files("magswim.parameters.devices").joinpath("example.toml").read_text()
+
+
+def _links(n: int) -> str:
+    link = '[[links]]\nlength = "10 um"\nc_t = "1.5 mPa s"\nmagnetic_moment = "1e-14 A m^2"\n'
+    joints = '[[joints]]\nstiffness = "1.875e-17 N m"\n' * (n - 1)
+    return link * n + joints + '[field]\nb_x = "5 mT"\nb_y = "4 mT"\n'
+
+
+# issue 21, device files: (id, the file from the example's text, command, word of the message);
+# before: ZeroDivisionError, "(34, 'Numerical result out of range')", RecursionError, a message
+# naming --length, --c-t for a device, and hangs of 22 s (50 links) to minutes (100, 200)
+DEVICE_CASES = [
+    ("length-subnormal", lambda t: t.replace('length = "10 um"', "length = 1e-320", 1), "gait",
+     "links[1].length=1e-320: must be 0 or a magnitude in [1e-100, 1e+100] m"),
+    ("length-huge", lambda t: t.replace('length = "10 um"', "length = 1e300", 1), "gait",
+     "links[1].length"),
+    ("nested-sources", lambda t: t.replace('"all" =', '"x" = ' + "[" * 5000 + "]" * 5000
+                                           + '\n"all" ='), "theory", "nested too deeply"),
+    ("100-links", lambda t: _links(100), "gait", "links=100: must be 2 to 10 [[links]]"),
+    ("200-links", lambda t: _links(200), "simulate", "links=200"),
+    ("negative-front-moment", lambda t: t.replace('"1e-14 A m^2"', '"-1e-14 A m^2"'), "theory",
+     "links[2].magnetic_moment=-1e-14: must be > 0 for the paper's groups"),
+    ("huge-field", lambda t: t.replace('b_x = "5 mT"', 'b_x = "1e300 T"'), "gait", "field.b_x"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("make", "command", "word"), [c[1:] for c in DEVICE_CASES],
+                         ids=[c[0] for c in DEVICE_CASES])  # fmt: skip
+def test_device_file_limits(make, command, word, tmp_path):
+    path = tmp_path / "d.toml"
+    path.write_text(make(_example_text()))
+    argv = [command, "--device", str(path), "--frequency", "10"]
+    if command == "simulate":
+        argv += ["--no-plot", "--periods", "1", "--out", str(tmp_path / "s")]
+    rc, out, err, wall = _run(argv)
+    _assert_contract(argv, rc, out, err, wall)
+    assert rc == 2 and word in err, err
+
+
+def test_negative_front_moment_swims_the_other_way(tmp_path):
+    # the same swimmer turned by 180 degrees (h -> -h is B -> -B): X of the device with every
+    # moment reversed, with the opposite sign (mirror images: equal to the solver's 1e-9)
+    text = _example_text()
+    speeds = []
+    for name, new in (("neg", text.replace('"1e-14 A m^2"', '"-1e-14 A m^2"')),
+                      ("rev", text.replace('"2e-15 A m^2"', '"-2e-15 A m^2"'))):  # fmt: skip
+        (tmp_path / f"{name}.toml").write_text(new)
+        rc, out, err, _ = _run(["gait", "--device", str(tmp_path / f"{name}.toml"),
+                                "--frequency", "10", "--json"])  # fmt: skip
+        assert rc == 0, err
+        speeds.append(json.loads(out)["V_m_per_s"])
+    assert speeds[0] == pytest.approx(-speeds[1], rel=1e-9) and speeds[1] > 0
+
+
 def test_low_frequency_gait_is_the_quasi_static_limit():
     # omega -> 0: X_norm -> 2 pi omega (1 - beta) D/Psi -> 2 pi omega (1 - beta)/D (eq. 8 with
     # Psi -> D^2); at eps = 1e-3 the exact X differs from eq. (8) by O(eps^2) = 1e-6 relative
@@ -267,3 +325,25 @@ def test_random_flag_values_many(flag, value, tmp_path):
     if flag[2] == "int" and isinstance(value, float):
         value = repr(value)
     _check(flag, value, str(tmp_path))
+
+
+# ------------------------------------------------------------------ randomised command lines
+# Whole command lines of every command, device files and fit data (tests/random_inputs.py):
+# 40 seeded inputs here (bad values only for the commands that optimise or fit, so that the
+# sample stays fast), 2,000 of every command in the slow suite.
+def _random_run(count: int, seed: int, p_bad) -> None:  # noqa: ANN001
+    import random_inputs as ri
+
+    failures = [r for r in ri.run_inputs(ri.inputs(count, seed, p_bad=p_bad)) if r["problem"]]
+    assert not failures, [(r["problem"], r["argv"], r["files"], r["stderr"]) for r in failures]
+
+
+def test_random_command_lines():
+    import random_inputs as ri
+
+    _random_run(40, 2026, ri.FAST_P_BAD)
+
+
+@pytest.mark.slow
+def test_random_command_lines_many():
+    _random_run(2000, 1, 0.5)

@@ -8,7 +8,7 @@ import pytest
 from magswim import ChainModel, periodic_orbit
 from magswim.design.device_design import design_device, realise_negative_stiffness
 from magswim.errors import ParameterError
-from magswim.parameters.device import load_device
+from magswim.parameters.device import load_device, parse_device
 
 
 def test_design_matches_an_independent_grid_optimum():
@@ -87,3 +87,34 @@ def test_robust_design_costs_speed_and_guards_the_worst_case():
 def test_bad_design_requests(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         design_device(load_device("example"), **kwargs)
+
+
+def _chain_text(n: int, lengths: str = "10 um") -> str:
+    link = f'[[links]]\nlength = "{lengths}"\nc_t = "1.5 mPa s"\nmagnetic_moment = "1e-14 A m^2"\n'
+    joints = '[[joints]]\nstiffness = "1.875e-17 N m"\n' * (n - 1)
+    return link * n + joints + '[field]\nb_x = "5 mT"\nb_y = "4 mT"\nfrequency = "10 Hz"\n'
+
+
+def test_design_work_is_bounded():
+    # issue 21 (randomised CLI run): a four-link design ran for more than 150 s (each evaluation
+    # a generic N-link periodic solve); now refused with the limit, and a generic device's
+    # search has a budget
+    from magswim.design import device_design as dd
+    from magswim.design.waveform import optimal_waveform
+
+    four = parse_device(_chain_text(4), "four.toml")
+    with pytest.raises(ParameterError, match=r"four.toml: links=4: must be at most 3 links"):
+        design_device(four, ["joint1.stiffness"])
+    with pytest.raises(ParameterError, match=r"four.toml: links=4: must be at most 3 links"):
+        optimal_waveform(device=four, harmonics=1)
+    # a two-link device with unequal links (the generic solver): the search within its budget,
+    # plus the given device's best frequency (11 + at most 20) and the central-difference
+    # gradient (2 per parameter)
+    from importlib import resources
+
+    text = resources.files("magswim.parameters.devices").joinpath("example.toml").read_text()
+    text = text.replace('length = "10 um"', 'length = "8 um"', 1)
+    two = parse_device(text.replace('b_y = "4 mT"', 'b_y = "4 mT"\nfrequency = "10 Hz"'), "two")
+    res = design_device(two, ["joint1.stiffness"])
+    assert res.V > 0
+    assert res.evaluations <= dd.GENERIC_EVALUATIONS + 1 + 11 + 20 + 2

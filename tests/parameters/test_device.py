@@ -151,6 +151,8 @@ def test_spring_mechanism_joint():
     assert law.effective_stiffness == pytest.approx(-6e-18, rel=1e-9)
 
 
+LINK = '\nlength = "10 um"\nc_t = "1.5 mPa s"\nmagnetic_moment = "1e-14 A m^2"\n'
+
 BAD = [
     (
         "missing key",
@@ -178,7 +180,20 @@ BAD = [
         "joints",
     ),
     ("no field", EXAMPLE.split("[field]")[0], "field"),
-]
+    # issue 21: a ZeroDivisionError, "(34, 'Numerical result out of range')", a RecursionError
+    # and a hang (100 links) before; each now names the key and the range
+    ("subnormal length", EXAMPLE.replace('length = "10 um"', "length = 1e-320", 1),
+     "links[1].length=1e-320: must be 0 or a magnitude in [1e-100, 1e+100] m"),
+    ("huge length", EXAMPLE.replace('length = "10 um"', "length = 1e300", 1), "links[1].length"),
+    ("huge moment", EXAMPLE.replace('"1e-14 A m^2"', '"1e300 A m^2"'), "links[2].magnetic_moment"),
+    ("huge viscosity", EXAMPLE.replace('"1 mPa s"', '"1e300 Pa s"'), "fluid.viscosity"),
+    ("nested sources", EXAMPLE + '[sources]\n"x" = ' + "[" * 5000 + "]" * 5000 + "\n",
+     "nested too deeply"),
+    ("100 links", EXAMPLE.split("[[links]]")[0] + ("[[links]]" + LINK) * 100
+     + ("[[joints]]\nstiffness = 1e-17\n") * 99 + "[field]" + EXAMPLE.split("[field]")[1],
+     "links=100: must be 2 to 10"),
+    ("huge coefficient", EXAMPLE.replace('b_y = "4 mT"', "b_y_sin = [1e300]"), "field.b_y_sin"),
+]  # fmt: skip
 
 
 @pytest.mark.parametrize("name, text, key", BAD, ids=[b[0] for b in BAD])
@@ -311,3 +326,22 @@ def test_waveform_errors_are_one_line(replace, match):
         parse_device(text, "bad.toml")
     msg = str(err.value)
     assert "\n" not in msg and "bad.toml: field.b_y" in msg
+
+
+def test_negative_front_moment_has_no_paper_groups_but_a_gait():
+    # issue 21: a negative moment on link 2 (signed moments are allowed) was refused with a
+    # message naming the flags --length, --c-t that were not given. h -> -h is B -> -B: the same
+    # motion turned by 180 degrees, so the gait is that of the device with every moment
+    # reversed, swimming the other way (X -> -X exactly, by symmetry), and the paper's groups
+    # (t_m > 0, the straight state along +x) are refused with that explanation
+    from magswim import periodic_orbit
+    from magswim.model.device import device_model
+
+    neg = parse_device(EXAMPLE.replace('"1e-14 A m^2"', '"-1e-14 A m^2"'), "neg.toml")
+    rev = parse_device(EXAMPLE.replace('"2e-15 A m^2"', '"-2e-15 A m^2"'), "rev.toml")
+    with pytest.raises(ParameterError, match=r"neg.toml: links\[2\].magnetic_moment.*180"):
+        neg.groups()
+    x_neg = float(periodic_orbit(device_model(neg, 10.0)).X)
+    x_rev = float(periodic_orbit(device_model(rev, 10.0)).X)
+    # two solves of mirror-image problems: equal to the solver's accuracy (1e-9 relative)
+    assert x_neg == pytest.approx(-x_rev, rel=1e-9) and x_rev > 0

@@ -20,6 +20,8 @@ def test_drag_coefficient_formula():
         (dict(viscosity=-1.0, length=1.0, radius=0.1), "viscosity"),
         (dict(viscosity=float("nan"), length=1.0, radius=0.1), "viscosity"),
         (dict(viscosity=1e-3, length=0.0, radius=0.1), "length"),
+        # issue 21: 2 pi mu overflows (returned inf before)
+        (dict(viscosity=1e308, length=1.0, radius=0.1), "viscosity"),
     ],
 )
 def test_drag_coefficient_rejects(kwargs, name):

@@ -46,6 +46,15 @@ def test_batched_model_integrates_all_points():
         ((1.0,), dict(rtol=0.0), "rtol"),
         ((1.0,), dict(q0=np.zeros(3)), "q0"),
         ((1.0,), dict(q0=np.array([0, 0, np.nan, 0])), "q0"),
+        # issue 21: hangs (1e-320: LSODA stepping forever; max_step: 1e320 steps), NumPy's
+        # "Maximum allowed size exceeded", LSODA's warning leaking to stderr
+        ((1e-320,), {}, r"t_span=\(0.0, 1e-320\): must be an interval with t1 - t0 >= 1e-12 x"),
+        ((1e-300,), {}, "t_span"),
+        ((1.0,), dict(max_step=1e-320), r"max_step=1e-320: must be >= \(t1 - t0\)/1e\+05"),
+        ((1.0,), dict(n_eval=10**30), r"n_eval=.*: must be an integer in \[2, 10000000\]"),
+        ((1.0,), dict(atol=1e-320), r"atol=1e-320: must be >= 1e-20"),
+        ((1.0,), dict(atol=float("nan")), "atol"),
+        ((1.0,), dict(max_nfev=0), "max_nfev"),
     ],
 )
 def test_invalid_inputs(args, kwargs, name):
@@ -73,3 +82,22 @@ def test_progress_bar_changes_nothing_but_stderr(capsys):
     b = simulate(m, 30.0, n_eval=11, progress=True)
     np.testing.assert_array_equal(a.q, b.q)
     assert "magswim simulate" in capsys.readouterr().err
+
+
+def test_the_work_is_bounded_by_default_and_warnings_join_the_message():
+    # issue 21: without max_nfev the integration is bounded by DEFAULT_MAX_NFEV; an integrator
+    # warning (here the evaluation limit itself is the cause) reaches the message, not stderr
+    import warnings
+
+    from magswim.solvers import integrate
+
+    model = ChainModel(Swimmer())
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a leaked warning fails the test
+        traj = simulate(model, 10.0, n_eval=5, max_nfev=50, raise_on_failure=False)
+        assert traj.status is SolverStatus.INTEGRATION_FAILED
+        assert "stopped after 50 right-hand side evaluations" in traj.message
+        assert "max_nfev" in traj.message
+        ok = simulate(model, 1.0, n_eval=5, atol=integrate.MIN_ATOL)
+        assert ok.success
+    assert integrate.DEFAULT_MAX_NFEV <= 10**6

@@ -31,7 +31,7 @@ import numpy as np
 from scipy import optimize
 
 from magswim._numerics import jacobian
-from magswim.design.curve import device_curve
+from magswim.design.curve import _paper_swimmer, device_curve
 from magswim.errors import NumericalError, ParameterError
 from magswim.model.spring_mechanism import PreloadedSpring
 from magswim.parameters.device import Device, parameter_unit
@@ -42,6 +42,14 @@ _SIGNED = {"magnetic_moment", "stiffness"}
 DEFAULT_FACTOR = 10.0
 #: Default frequency range [Hz] when none is given: the device's frequency (or 10 Hz) / and x this.
 FREQUENCY_FACTOR = 100.0
+#: Most links of a device to design: a device that is not the paper's two-link swimmer is solved
+#: one point at a time by the generic N-link periodic solver (about 0.3 s for two links, 1-4 s
+#: for three or four on the shared machine), and a design needs many evaluations.
+MAX_DESIGN_LINKS = 3
+#: Evaluations of the search (coarse grid and Nelder-Mead) for such a device (the paper's
+#: swimmer, solved in batches, has no budget beyond Nelder-Mead's ``maxiter``): the work bound
+#: of a design, about a minute for two links.
+GENERIC_EVALUATIONS = 80
 
 
 @dataclass(frozen=True)
@@ -210,7 +218,7 @@ class _Objective:
 
 def _best_frequency(device: Device, f_lo: float, f_hi: float) -> tuple[float, float]:
     """The frequency of maximal exact speed in ``[f_lo, f_hi]`` [Hz] and that speed [m/s]."""
-    grid = np.geomspace(f_lo, f_hi, 41)
+    grid = np.geomspace(f_lo, f_hi, 41 if _paper_swimmer(device) else 11)
     c = device_curve(device, grid)
     if not np.any(c.ok):
         return float(grid[0]), 0.0
@@ -221,7 +229,10 @@ def _best_frequency(device: Device, f_lo: float, f_hi: float) -> tuple[float, fl
         cc = device_curve(device, [math.exp(logf)])
         return -float(cc.V_m_per_s[0]) if cc.ok[0] else 0.0
 
-    res = optimize.minimize_scalar(neg, bounds=(math.log(a), math.log(b)), method="bounded")
+    opts = {} if _paper_swimmer(device) else {"maxiter": 20}  # the budget of a generic device
+    res = optimize.minimize_scalar(
+        neg, bounds=(math.log(a), math.log(b)), method="bounded", options=opts
+    )
     f = math.exp(res.x)
     v = -float(res.fun)
     if v < c.V_m_per_s[i]:
@@ -266,6 +277,12 @@ def design_device(
     vary = list(vary)
     if not vary:
         raise ParameterError("vary", vary, "at least one parameter path (or frequency)")
+    if device.n_links > MAX_DESIGN_LINKS:
+        raise ParameterError(
+            f"{device.source}: links", device.n_links,
+            f"at most {MAX_DESIGN_LINKS} links to design (the work bound: each evaluation is a "
+            "periodic solve of the whole chain)",
+        )  # fmt: skip
     if len(set(vary)) != len(vary):
         raise ParameterError("vary", ",".join(vary), "distinct parameter paths")
     if robust not in ("worst", "mean"):
@@ -307,18 +324,22 @@ def design_device(
     obj = _Objective(device, space, tolerances, robust)
     # starts: the device as given, and the best node of a coarse grid in u
     n = len(vary)
-    levels = np.linspace(0.05, 0.95, 7 if n <= 2 else 4)
+    generic = not _paper_swimmer(device)
+    if generic:  # a budget of GENERIC_EVALUATIONS, a quarter of it for the grid
+        side = max(2, min(3 if n <= 2 else 2, int(round((GENERIC_EVALUATIONS / 4) ** (1 / n)))))
+        levels = np.linspace(0.05, 0.95, side)
+    else:
+        levels = np.linspace(0.05, 0.95, 7 if n <= 2 else 4)
     grid = np.array(list(itertools.product(levels, repeat=n)))
     scores = np.array([obj(u) for u in grid])
     starts = [space.u_of(start_vals), grid[int(np.argmin(scores))]]
     best = None
     for u0 in starts:
+        options = {"xatol": 1e-6, "fatol": 1e-16, "maxiter": 400 * n}
+        if generic:
+            options["maxfev"] = max((GENERIC_EVALUATIONS - obj.evaluations) // 2, n + 2)
         res = optimize.minimize(
-            obj,
-            u0,
-            method="Nelder-Mead",
-            bounds=[(0.0, 1.0)] * n,
-            options={"xatol": 1e-6, "fatol": 1e-16, "maxiter": 400 * n},
+            obj, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n, options=options
         )
         if best is None or res.fun < best.fun:
             best = res

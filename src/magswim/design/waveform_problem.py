@@ -29,6 +29,9 @@ CONSTRAINTS = ("peak", "rms")
 GRID_PER_HARMONIC = 64
 #: Refinement factor of the verification grid.
 VERIFY_FACTOR = 16
+#: Most links of a device whose waveform is optimised (three: about two minutes on the shared
+#: machine; four or more: several seconds per evaluation).
+MAX_WAVEFORM_LINKS = 3
 
 
 def constraint_name(name: object) -> str:
@@ -73,6 +76,12 @@ def waveform_swimmer(alpha: object, beta: object, device: object) -> WaveformSwi
         from magswim.parameters.device import Device, load_device
 
         dev = device if isinstance(device, Device) else load_device(str(device))
+        if dev.n_links > MAX_WAVEFORM_LINKS:
+            raise ParameterError(
+                f"{dev.source}: links", dev.n_links,
+                f"at most {MAX_WAVEFORM_LINKS} links for a waveform optimisation (the work "
+                "bound: each of its ~100 evaluations is a periodic solve of the whole chain)",
+            )  # fmt: skip
         sw = dev.swimmer()
         joints = tuple(joint_law(j) for j in dev.joints)
         length = float(np.mean(sw.lengths))
@@ -80,7 +89,7 @@ def waveform_swimmer(alpha: object, beta: object, device: object) -> WaveformSwi
         if h_front == 0:
             raise ParameterError("device", dev.name, "a magnetised front link (t_m needs h_N)")
         t_m = float(
-            units.visco_magnetic_time(length=length, c_t=sw.c_t, b_x=dev.field.b_x, h2=h_front)
+            units.visco_magnetic_time(length=length, c_t=sw.c_t, b_x=dev.field.b_x, h2=abs(h_front))
         )
         try:
             g = dev.groups()
@@ -297,6 +306,7 @@ def peak_values(by_cos, by_sin, bx_cos=None, bx_sin=None, *, n: int = 4096) -> t
 __all__ = [
     "CONSTRAINTS",
     "GRID_PER_HARMONIC",
+    "MAX_WAVEFORM_LINKS",
     "VERIFY_FACTOR",
     "WaveformProblem",
     "WaveformSwimmer",

@@ -41,400 +41,63 @@ Parameter paths name one value of a device, 1-based, ``link1`` being the rear li
 ``fluid.viscosity``; ``links.c_t``, ``links.drag_ratio`` and ``links.length`` set every link.
 :meth:`Device.get` and :meth:`Device.with_values` use them (fitting and design vary them).
 
-Every error names the file, the key, the value and the expected unit, in one line.
+A device has 2 to :data:`MAX_LINKS` links; every quantity is 0 or a magnitude in
+:data:`QUANTITY_RANGE` (SI), a waveform has at most
+:data:`~magswim.parameters.field.MAX_HARMONICS` harmonics. Every error names the file, the key,
+the value and the expected unit, in one line.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 from magswim.errors import ParameterError
-from magswim.parameters import units
-from magswim.parameters.field import MAX_HARMONICS, FourierField, OscillatingField
+from magswim.parameters.device_spec import (
+    FIELD_KINDS,
+    FLUID_KINDS,
+    JOINT_KINDS,
+    LINK_KINDS,
+    WAVE_KEYS,
+    Device,
+    FieldSpec,
+    Joint,
+    Link,
+    did_you_mean,
+    parameter_paths,
+    parameter_unit,
+)
+from magswim.parameters.field import MAX_HARMONICS
 from magswim.parameters.quantities import SI_UNITS, to_si
-from magswim.parameters.swimmer import Swimmer
 
 #: Package holding the preset device files (``<name>.toml``).
 PRESET_PACKAGE = "magswim.parameters.devices"
 
 _TOP_KEYS = {"name", "description", "fluid", "links", "joints", "field", "sources"}
-_LINK_KINDS = {
-    "length": "length",
-    "c_t": "drag",
-    "radius": "length",
-    "drag_ratio": "dimensionless",
-    "magnetic_moment": "magnetic_moment",
-}
-_JOINT_KINDS = {
-    "stiffness": "torsion_stiffness",
-    "k_tilde": "spring_stiffness",
-    "l0": "length",
-    "b": "length",
-}
-_FIELD_KINDS = {"b_x": "magnetic_field", "b_y": "magnetic_field", "frequency": "frequency"}
-_FLUID_KINDS = {"viscosity": "viscosity"}
-#: Waveform keys of ``[field]``: coefficients (units of ``b_x``, or fields with units).
-_WAVE_KEYS = ("b_x_cos", "b_x_sin", "b_y_cos", "b_y_sin")
+_LINK_KINDS = LINK_KINDS
+_JOINT_KINDS = JOINT_KINDS
+_FIELD_KINDS = FIELD_KINDS
+_FLUID_KINDS = FLUID_KINDS
+_WAVE_KEYS = WAVE_KEYS
 #: Most harmonics a waveform may give: the one limit of magswim's waveforms
 #: (:data:`~magswim.parameters.field.MAX_HARMONICS`, also that of ``magswim waveform``).
 MAX_WAVE_HARMONICS = MAX_HARMONICS
-
-
-@dataclass(frozen=True)
-class Link:
-    """One rigid link [SI]: ``length`` [m], drag per unit length ``c_t``, ``c_n`` [Pa s],
-    ``magnetic_moment`` [A m^2] (signed, along the link axis)."""
-
-    length: float
-    c_t: float
-    c_n: float
-    magnetic_moment: float
-
-    @property
-    def drag_ratio(self) -> float:
-        """``c_n/c_t``."""
-        return self.c_n / self.c_t
-
-
-@dataclass(frozen=True)
-class Joint:
-    """One joint: a torsion spring ``stiffness`` [N m/rad], or the Fig. 4 pre-loaded spring
-    (``k_tilde`` [N/m], ``l0`` [m], ``b`` [m])."""
-
-    stiffness: float | None = None
-    k_tilde: float | None = None
-    l0: float | None = None
-    b: float | None = None
-
-    @property
-    def is_spring_mechanism(self) -> bool:
-        return self.stiffness is None
-
-    @property
-    def effective_stiffness(self) -> float:
-        """Linear stiffness about ``phi = 0`` [N m/rad]: ``k``, or ``1/2 k~ b (l0 - 2b)``."""
-        if self.stiffness is not None:
-            return self.stiffness
-        return 0.5 * self.k_tilde * self.b * (self.l0 - 2.0 * self.b)  # type: ignore[operator]
-
-
-@dataclass(frozen=True)
-class FieldSpec:
-    """``B(t) = (b_x, b_y sin(2 pi f t))`` [T]; ``frequency`` [Hz] optional.
-
-    With a waveform (the ``[field]`` keys ``b_x_cos, b_x_sin, b_y_cos, b_y_sin``: coefficients
-    of ``cos(2 pi n f t)``, ``sin(2 pi n f t)``, ``n = 1, 2, ...``, in units of ``b_x``) the field
-    is the :class:`~magswim.parameters.field.FourierField` ``b_x (1 + sum_n ..., sum_n ...)``
-    (:meth:`Device.fourier_field`), and ``b_y`` is the equivalent amplitude of ``b_y(t)``, ``b_x
-    sqrt(sum_n (b_y_cos_n^2 + b_y_sin_n^2))`` (the amplitude of the sinusoid of the same power).
-    """
-
-    b_x: float
-    b_y: float
-    frequency: float | None = None
-    b_x_cos: tuple[float, ...] = ()
-    b_x_sin: tuple[float, ...] = ()
-    b_y_cos: tuple[float, ...] = ()
-    b_y_sin: tuple[float, ...] = ()
-
-    @property
-    def eps(self) -> float:
-        """``eps = b_y/b_x``."""
-        return self.b_y / self.b_x
-
-    @property
-    def has_waveform(self) -> bool:
-        """Whether the file gives a waveform (any of the four coefficient keys)."""
-        return bool(self.b_x_cos or self.b_x_sin or self.b_y_cos or self.b_y_sin)
-
-
-@dataclass(frozen=True)
-class Device:
-    """A swimmer of ``N`` links in physical units, with its fluid and field.
-
-    Build one with :func:`load_device` (a file or a preset name) or :func:`parse_device` (TOML
-    text). All values are SI floats. Its equations of motion are
-    :func:`magswim.model.device.device_model`.
-    """
-
-    name: str
-    viscosity: float
-    links: tuple[Link, ...]
-    joints: tuple[Joint, ...]
-    field: FieldSpec
-    source: str = "<device>"
-    description: str = ""
-    sources: Mapping[str, str] = dataclasses.field(default_factory=dict)
-
-    # ------------------------------------------------------------------ derived
-    @property
-    def n_links(self) -> int:
-        return len(self.links)
-
-    @property
-    def total_length(self) -> float:
-        """Body length ``L = sum l_i`` [m]."""
-        return float(sum(link.length for link in self.links))
-
-    def swimmer(self) -> Swimmer:
-        """The :class:`Swimmer` (links must share ``c_t`` and ``c_n``: the resistive-force core
-        takes one drag pair per swimmer)."""
-        c_t = {link.c_t for link in self.links}
-        c_n = {link.c_n for link in self.links}
-        if len(c_t) > 1 or len(c_n) > 1:
-            raise ParameterError(
-                f"{self.source}: links[*].c_t",
-                sorted(c_t),
-                "the same c_t and drag_ratio on every link (per-link drag is not supported yet)",
-            )
-        first = self.links[0]
-        return Swimmer(
-            tuple(link.length for link in self.links),
-            tuple(link.magnetic_moment for link in self.links),
-            tuple(j.effective_stiffness for j in self.joints),
-            first.c_t,
-            first.drag_ratio,
-        )
-
-    def oscillating_field(self, frequency: float | None = None) -> OscillatingField:
-        """The field at ``frequency`` [Hz] (default: the file's ``frequency``)."""
-        f = self.field.frequency if frequency is None else frequency
-        if f is None:
-            raise ParameterError(
-                f"{self.source}: field.frequency", None, "given (in the file or as an argument)"
-            )
-        if not (isinstance(f, int | float) and math.isfinite(f) and f > 0):
-            raise ParameterError("frequency", f, "> 0 [Hz]")
-        return OscillatingField(self.field.b_x, self.field.eps, 2.0 * math.pi * float(f))
-
-    def fourier_field(self, frequency: float | None = None) -> FourierField:
-        """The field at ``frequency`` [Hz] (default: the file's) as a :class:`FourierField`:
-        the file's waveform, or the sinusoid ``b_y sin(2 pi f t)`` when it gives none."""
-        osc = self.oscillating_field(frequency)
-        fs = self.field
-        if not fs.has_waveform:
-            return FourierField.from_oscillating(osc)
-        by_sin = fs.b_y_sin if (fs.b_y_cos or fs.b_y_sin) else (fs.eps,)
-        return FourierField(
-            fs.b_x, osc.omega, bx_cos=fs.b_x_cos, bx_sin=fs.b_x_sin, by_cos=fs.b_y_cos,
-            by_sin=by_sin,
-        )  # fmt: skip
-
-    def groups(self, frequency: float | None = None) -> dict[str, float]:
-        """The paper's groups of a two-link device with equal links: ``t_m`` [s], ``t_k`` [s],
-        ``alpha``, ``beta``, ``eps`` and, with a frequency [Hz], ``omega = 2 pi f t_m``."""
-        if self.n_links != 2 or self.links[0].length != self.links[1].length:
-            raise ParameterError(
-                f"{self.source}: links",
-                self.n_links,
-                "two links of equal length for the paper's alpha, beta, t_m",
-            )
-        h1, h2 = (link.magnetic_moment for link in self.links)
-        if h2 == 0:
-            raise ParameterError(
-                f"{self.source}: links[2].magnetic_moment",
-                h2,
-                "nonzero (t_m = 4 c_t l^3/(3 b_x h2))",
-            )
-        f = self.field.frequency if frequency is None else frequency
-        g = units.to_dimensionless(
-            length=self.links[0].length,
-            c_t=self.links[0].c_t,
-            stiffness=self.joints[0].effective_stiffness,
-            h1=h1,
-            h2=h2,
-            b_x=self.field.b_x,
-            omega=None if f is None else 2.0 * math.pi * f,
-        )
-        out = {k: float(v) for k, v in g.items()}
-        out["eps"] = self.field.eps
-        return out
-
-    # ------------------------------------------------------------------ parameter paths
-    def get(self, path: str) -> float:
-        """The SI value at a parameter path (``"joint1.stiffness"``, ``"field.b_y"``, ...)."""
-        part, attr, index = _split_path(path, self)
-        if part == "fluid":
-            return self.viscosity
-        if part == "links":
-            found = {getattr(link, attr) for link in self.links}
-            if len(found) > 1:
-                raise ParameterError("parameter", path, f"equal {attr} on every link")
-            return float(found.pop())
-        if part == "field":
-            value = getattr(self.field, attr)
-        else:
-            value = getattr((self.links if part == "link" else self.joints)[index], attr)
-        if value is None:
-            raise ParameterError("parameter", path, "a value the device defines")
-        return float(value)
-
-    def with_values(self, values: Mapping[str, float]) -> Device:
-        """A copy with the values at the given parameter paths replaced (SI floats)."""
-        links, joints = list(self.links), list(self.joints)
-        field, viscosity = self.field, self.viscosity
-        for path, value in values.items():
-            part, attr, index = _split_path(path, self)
-            v = float(value)
-            if part == "fluid":
-                viscosity = v
-            elif part == "field" and attr == "b_y" and (field.b_y_cos or field.b_y_sin):
-                # a waveform of b_y: b_y is its equivalent amplitude, so scale the waveform
-                k = v / field.b_y if field.b_y else 0.0
-                field = dataclasses.replace(
-                    field, b_y=v, b_y_cos=tuple(k * c for c in field.b_y_cos),
-                    b_y_sin=tuple(k * c for c in field.b_y_sin),
-                )  # fmt: skip
-            elif part == "field":
-                field = dataclasses.replace(field, **{attr: v})
-            elif part in ("link", "links"):
-                for k in range(len(links)) if part == "links" else (index,):
-                    link = links[k]
-                    if attr == "c_t":
-                        link = dataclasses.replace(link, c_t=v, c_n=v * link.drag_ratio)
-                    elif attr == "drag_ratio":
-                        link = dataclasses.replace(link, c_n=link.c_t * v)
-                    else:
-                        link = dataclasses.replace(link, **{attr: v})
-                    links[k] = link
-            else:
-                joints[index] = dataclasses.replace(joints[index], **{attr: v})
-        return dataclasses.replace(
-            self, links=tuple(links), joints=tuple(joints), field=field, viscosity=viscosity
-        )
-
-    def to_toml(self) -> str:
-        """The device as a TOML file (SI values with their units), readable by
-        :func:`parse_device`."""
-        out = [f"name = {_toml_str(self.name)}"]
-        if self.description:
-            out.append(f"description = {_toml_str(self.description)}")
-        out += ["", "[fluid]", f'viscosity = "{self.viscosity!r} Pa s"']
-        for link in self.links:
-            out += [
-                "",
-                "[[links]]",
-                f'length = "{link.length!r} m"',
-                f'c_t = "{link.c_t!r} Pa s"',
-                f"drag_ratio = {link.drag_ratio!r}",
-                f'magnetic_moment = "{link.magnetic_moment!r} A m^2"',
-            ]
-        for j in self.joints:
-            out += ["", "[[joints]]"]
-            if j.stiffness is not None:
-                out.append(f'stiffness = "{j.stiffness!r} N m"')
-            else:
-                out += [f'k_tilde = "{j.k_tilde!r} N/m"', f'l0 = "{j.l0!r} m"', f'b = "{j.b!r} m"']
-        fs = self.field
-        out += ["", "[field]", f'b_x = "{fs.b_x!r} T"']
-        if not (fs.b_y_cos or fs.b_y_sin):
-            out.append(f'b_y = "{fs.b_y!r} T"')
-        if fs.frequency is not None:
-            out.append(f'frequency = "{fs.frequency!r} Hz"')
-        for key in _WAVE_KEYS:
-            if getattr(fs, key):
-                out.append(f"{key} = [{', '.join(repr(c) for c in getattr(fs, key))}]")
-        if self.sources:
-            out += ["", "[sources]"] + [
-                f"{_toml_str(k)} = {_toml_str(v)}" for k, v in self.sources.items()
-            ]
-        return "\n".join(out) + "\n"
-
-
-# ---------------------------------------------------------------------- parameter paths
-def parameter_unit(path: str) -> str:
-    """The SI unit of the value at a parameter path (``"joint1.stiffness"`` -> ``"N m"``)."""
-    part, _, attr = path.partition(".")
-    kinds = {"fluid": _FLUID_KINDS, "field": _FIELD_KINDS}.get(part.rstrip("0123456789"))
-    if kinds is None:
-        kinds = _LINK_KINDS if part.startswith("link") else _JOINT_KINDS
-    return SI_UNITS[kinds.get(attr, "dimensionless")]
-
-
-#: Attributes a parameter path may name on each part of a device.
-_PATH_ATTRS = {
-    "links": ("length", "c_t", "drag_ratio"),
-    "link": ("length", "c_t", "drag_ratio", "magnetic_moment"),
-    "joint": tuple(_JOINT_KINDS),
-}
-
-
-def parameter_paths(device: Device | None = None, *, n_links: int = 2) -> list[str]:
-    """Every parameter path of ``device`` (or of an ``n_links`` chain): ``link1.length`` ..
-    ``linkN.magnetic_moment`` (1-based, link1 the rear link), ``links.length``, ``links.c_t``,
-    ``links.drag_ratio`` (every link), ``joint1.stiffness`` .. (or ``k_tilde``, ``l0``, ``b`` of a
-    Fig. 4 spring joint), ``field.b_x``, ``field.b_y``, ``field.frequency``, ``fluid.viscosity``.
-
-    Examples
-    --------
-    >>> parameter_paths(n_links=2)[:3]
-    ['link1.length', 'link1.c_t', 'link1.drag_ratio']
-    >>> "joint1.stiffness" in parameter_paths(load_device("example"))
-    True
-    """
-    n = device.n_links if device is not None else n_links
-    paths = [f"link{i}.{a}" for i in range(1, n + 1) for a in _PATH_ATTRS["link"]]
-    paths += [f"links.{a}" for a in _PATH_ATTRS["links"]]
-    for j in range(1, n):
-        if device is None:
-            attrs: tuple[str, ...] = ("stiffness",)
-        elif device.joints[j - 1].is_spring_mechanism:
-            attrs = ("k_tilde", "l0", "b")
-        else:
-            attrs = ("stiffness",)
-        paths += [f"joint{j}.{a}" for a in attrs]
-    paths += [f"field.{a}" for a in _FIELD_KINDS] + [f"fluid.{a}" for a in _FLUID_KINDS]
-    return paths
-
-
-def did_you_mean(word: str, choices: list[str]) -> str | None:
-    """``"did you mean 'X'?"`` for the choice nearest ``word`` (difflib), or ``None``."""
-    import difflib
-
-    near = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
-    return f"did you mean {near[0]!r}?" if near else None
-
-
-def _split_path(path: str, device: Device) -> tuple[str, str, int]:
-    def invalid() -> ParameterError:
-        paths = parameter_paths(device)
-        return ParameterError(
-            "parameter", path, f"a parameter path of this device ({', '.join(paths)})",
-            did_you_mean(path, paths),
-        )  # fmt: skip
-
-    if not isinstance(path, str) or path.count(".") != 1:
-        raise invalid()
-    part, attr = path.split(".")
-    if part == "fluid" and attr in _FLUID_KINDS:
-        return "fluid", attr, 0
-    if part == "field" and attr in _FIELD_KINDS:
-        return "field", attr, 0
-    if part == "links" and attr in _PATH_ATTRS["links"]:
-        return "links", attr, -1
-    for prefix, count, attrs in (
-        ("link", device.n_links, _PATH_ATTRS["link"]),
-        ("joint", device.n_links - 1, _PATH_ATTRS["joint"]),
-    ):
-        if part.startswith(prefix) and part[len(prefix) :].isdigit() and attr in attrs:
-            i = int(part[len(prefix) :])
-            if not 1 <= i <= count:
-                raise ParameterError("parameter", path, f"{prefix}1 .. {prefix}{count}")
-            return prefix, attr, i - 1
-    raise invalid()
+#: Largest magnitude of a waveform coefficient [b_x] (the range of ``eps``, ``b_y/b_x``, that
+#: magswim computes in).
+MAX_WAVE_COEFFICIENT = 1e3
+#: Most links of a device: the periodic solve of ``N`` links grows as ``N^3`` (Hill's
+#: eigenvalues of ``(N - 1)(2K + 1)`` unknowns; about 3 s for 10 links on one core), and
+#: ``fit``, ``design`` and ``waveform`` solve it many times.
+MAX_LINKS = 10
+#: Every quantity of a device file is 0 or a magnitude in this range (SI): far from the limits
+#: of double precision, where ``t_m = 4 c_t l^3/(3 b_x h)`` and the drag stay finite.
+QUANTITY_RANGE = (1e-100, 1e100)
 
 
 # ---------------------------------------------------------------------- reading
-def _toml_str(text: str) -> str:
-    return '"' + str(text).replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
 def _table(source: str, key: str, value: object, allowed: Mapping[str, str]) -> dict:
     if not isinstance(value, dict):
         raise ParameterError(f"{source}: {key}", value, "a table")
@@ -449,7 +112,17 @@ def _table(source: str, key: str, value: object, allowed: Mapping[str, str]) -> 
 
 
 def _value(source: str, key: str, table: Mapping, name: str, kind: str) -> float:
-    return to_si(table[name], f"{source}: {key}.{name}", kind)
+    """The SI value of ``table[name]``: finite, and 0 or a magnitude in :data:`QUANTITY_RANGE`
+    (whether 0 or a sign is allowed is the caller's check)."""
+    v = to_si(table[name], f"{source}: {key}.{name}", kind)
+    lo, hi = QUANTITY_RANGE
+    if not (v == 0.0 or (math.isfinite(v) and lo <= abs(v) <= hi)):
+        unit = SI_UNITS[kind] or "no unit"
+        raise ParameterError(
+            f"{source}: {key}.{name}", table[name],
+            f"0 or a magnitude in [{lo:g}, {hi:g}] {unit} (the range magswim computes in)",
+        )  # fmt: skip
+    return v
 
 
 def _required(source: str, key: str, table: Mapping, name: str, kind: str) -> float:
@@ -481,8 +154,10 @@ def _wave(source: str, table: Mapping, key: str, b_x: float) -> tuple[float, ...
         if isinstance(item, bool) or not isinstance(item, int | float | str):
             raise ParameterError(name, raw, valid)
         v = to_si(item, name, "magnetic_field") / b_x if isinstance(item, str) else float(item)
-        if not math.isfinite(v):
-            raise ParameterError(name, raw, valid)
+        if not (math.isfinite(v) and abs(v) <= MAX_WAVE_COEFFICIENT):
+            raise ParameterError(
+                name, raw, f"{valid}, each of magnitude <= {MAX_WAVE_COEFFICIENT:g} b_x"
+            )
         out.append(v)
     return tuple(out)
 
@@ -543,6 +218,10 @@ def parse_device(text: str, source: str = "<string>") -> Device:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(source, "", "a valid TOML device file", str(exc)) from None
+    except RecursionError:  # tomllib parses nested arrays and tables recursively
+        raise ParameterError(
+            source, "", "a valid TOML device file", "arrays or tables nested too deeply"
+        ) from None
     unknown = sorted(set(data) - _TOP_KEYS)
     if unknown:
         raise ParameterError(
@@ -558,8 +237,11 @@ def parse_device(text: str, source: str = "<string>") -> Device:
             "Pa s",
         )  # fmt: skip
     raw_links = data.get("links")
-    if not isinstance(raw_links, list) or len(raw_links) < 2:
-        raise ParameterError(f"{source}: links", raw_links, "at least two [[links]] tables")
+    if not isinstance(raw_links, list) or not 2 <= len(raw_links) <= MAX_LINKS:
+        count = len(raw_links) if isinstance(raw_links, list) else raw_links
+        raise ParameterError(
+            f"{source}: links", count, f"2 to {MAX_LINKS} [[links]] tables (the work bound)"
+        )
     links = tuple(_link(source, i + 1, r, viscosity) for i, r in enumerate(raw_links))
     raw_joints = data.get("joints")
     n = len(links)

@@ -53,7 +53,13 @@ def drag_coefficient(viscosity: float, length: float, radius: float) -> float:
         raise ParameterError(
             "radius", radius, f"< length = {l:g}", "ln(l/a) <= 0: the link is not slender"
         )
-    return 2.0 * math.pi * mu / math.log(l / a)
+    c_t = 2.0 * math.pi * mu / math.log(l / a)
+    if not math.isfinite(c_t):  # mu near the largest double: 2 pi mu overflows
+        raise ParameterError(
+            "viscosity", viscosity, "a value for which c_t = 2 pi mu/ln(l/a) is finite",
+            f"c_t = {c_t} for l/a = {l / a:g}",
+        )  # fmt: skip
+    return c_t
 
 
 @dataclass(frozen=True)

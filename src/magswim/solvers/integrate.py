@@ -7,6 +7,8 @@ work counters. A batched model (parameter arrays) is integrated as one flattened
 
 from __future__ import annotations
 
+import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -22,6 +24,21 @@ if TYPE_CHECKING:  # scipy.integrate is imported where an integration runs
 
 #: ``solve_ivp`` methods accepted by magswim.
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+#: Shortest time span, relative to the field period (relative to 1, the time unit, for a field
+#: without a period): shorter spans are below the resolution of the dynamics' time scales (a
+#: span of 1e-300 s made LSODA step forever).
+MIN_SPAN = 1e-12
+#: Most steps a ``max_step`` may ask for: ``max_step >= (t1 - t0)/MAX_STEPS``.
+MAX_STEPS = 10**5
+#: Most output times (``n_eval``; the states of a two-link swimmer take 32 bytes per time).
+MAX_EVAL = 10**7
+#: Bound on right-hand side evaluations when ``max_nfev`` is not given (a two-link swimmer: about
+#: half a minute on one core): an integration that needs more stops with
+#: ``INTEGRATION_FAILED`` and says so.
+DEFAULT_MAX_NFEV = 10**6
+#: Smallest absolute tolerance: below it LSODA reports repeated convergence failures (states are
+#: lengths and angles; ``1e-20`` is far below any physical length of interest).
+MIN_ATOL = 1e-20
 
 
 @dataclass
@@ -183,7 +200,10 @@ def solve(
     if progress:
         counted, bar = _with_progress(counted, t_span)
     try:
-        with np.errstate(all="ignore"):  # overflow in a runaway shows as a status
+        # overflow in a runaway shows as a status; the integrator's warnings (LSODA's
+        # "repeated convergence failures") join the trajectory's message, not stderr
+        with np.errstate(all="ignore"), warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
             from scipy.integrate import solve_ivp
 
             res = solve_ivp(
@@ -206,7 +226,8 @@ def solve(
             q=nan,
             model=model,
             status=SolverStatus.INTEGRATION_FAILED,
-            message=f"stopped after {max_nfev} right-hand side evaluations (runaway or too stiff)",
+            message=f"stopped after {max_nfev} right-hand side evaluations (runaway or too "
+            "stiff; max_nfev bounds the work)",
             nfev=int(max_nfev),
             njev=0,
             nlu=0,
@@ -224,12 +245,13 @@ def solve(
     q = y.T.reshape((t_out.size,) + state_shape)
     if status.ok and not np.all(np.isfinite(q)):
         status = SolverStatus.NON_FINITE
+    notes = sorted({str(w.message) for w in caught})
     return Trajectory(
         t=t_out,
         q=q,
         model=model,
         status=status,
-        message=str(res.message),
+        message="; ".join([str(res.message), *notes]),
         nfev=int(res.nfev),
         njev=int(res.njev),
         nlu=int(res.nlu),
@@ -238,6 +260,20 @@ def solve(
         atol=atol,
         sol=res.sol,
     )
+
+
+def _check_span(model: ChainModel, t0: float, t1: float) -> None:
+    """``t1 - t0`` at least :data:`MIN_SPAN` times the field period (or the time unit)."""
+    period = getattr(model, "period", None)
+    scale = float(np.min(period)) if period is not None else 1.0
+    if not (math.isfinite(scale) and scale > 0):
+        scale = 1.0
+    if not t1 - t0 >= MIN_SPAN * scale:
+        what = "the field period" if period is not None else "the time unit"
+        raise ParameterError(
+            "t_span", (t0, t1),
+            f"an interval with t1 - t0 >= {MIN_SPAN:g} x {what} ({MIN_SPAN * scale:.3g})",
+        )  # fmt: skip
 
 
 def simulate(
@@ -263,7 +299,8 @@ def simulate(
     model
         The swimmer model.
     t_span
-        ``(t0, t1)`` [s], or just ``t1`` (then ``t0 = 0``).
+        ``(t0, t1)`` [s], or just ``t1`` (then ``t0 = 0``); ``t1 - t0`` at least
+        :data:`MIN_SPAN` field periods.
     q0
         Initial state ``(x, y, theta, phi...)`` [m, m, rad, rad...]; zeros by default (the
         paper's ``q(0) = 0``).
@@ -271,13 +308,17 @@ def simulate(
         Output times [s]; by default ``n_eval`` equally spaced times over the span (``n_eval =
         None`` keeps the integrator's own steps).
     method, rtol, atol, max_step
-        Passed to :func:`scipy.integrate.solve_ivp`. LSODA switches automatically between stiff
-        and non-stiff methods, which suits large ``alpha`` (fast joint relaxation).
+        Passed to :func:`scipy.integrate.solve_ivp` (``rtol`` in ``[1e-14, 0.1]``, ``atol >=``
+        :data:`MIN_ATOL`, ``max_step >= (t1 - t0)/``:data:`MAX_STEPS`; ``n_eval <=``
+        :data:`MAX_EVAL`); its warnings join the trajectory's ``message``. LSODA switches
+        automatically between stiff and non-stiff methods, which suits large ``alpha`` (fast
+        joint relaxation).
     dense_output
         Keep a continuous interpolant (call the trajectory with times to evaluate it).
     max_nfev
-        Optional bound on right-hand side evaluations; beyond it the integration stops with
-        status ``INTEGRATION_FAILED`` (guards against runaways that never finish).
+        Bound on right-hand side evaluations (default :data:`DEFAULT_MAX_NFEV`); beyond it the
+        integration stops with status ``INTEGRATION_FAILED`` (guards against runaways that
+        never finish).
     raise_on_failure
         Raise :class:`~magswim.errors.NumericalError` when the integrator fails; otherwise
         return the partial trajectory with its status.
@@ -307,14 +348,23 @@ def simulate(
         raise ParameterError("t_span", (t0, t1), "an interval (t0, t1) with t1 > t0")
     if method not in METHODS:
         raise ParameterError("method", method, f"one of {', '.join(METHODS)}")
+    _check_span(model, t0, t1)
     rtol = check.in_range("rtol", rtol, 1e-14, 1e-1)
-    atol = check.positive("atol", atol)
+    atol = check.finite("atol", atol)
+    if not MIN_ATOL <= atol:
+        raise ParameterError("atol", atol, f">= {MIN_ATOL:g} (the smallest absolute tolerance)")
     if max_step != np.inf:
         max_step = check.positive("max_step", max_step)
-    if max_nfev is not None:
-        max_nfev = check.integer("max_nfev", max_nfev, minimum=1)
+        if max_step < (t1 - t0) / MAX_STEPS:
+            raise ParameterError(
+                "max_step", max_step,
+                f">= (t1 - t0)/{MAX_STEPS:.0e} = {(t1 - t0) / MAX_STEPS:.3g} (at most "
+                f"{MAX_STEPS:.0e} steps)",
+            )  # fmt: skip
+    max_nfev = DEFAULT_MAX_NFEV if max_nfev is None else max_nfev
+    max_nfev = check.integer("max_nfev", max_nfev, minimum=1)
     if t_eval is None and n_eval is not None:
-        n_eval = check.integer("n_eval", n_eval, minimum=2)
+        n_eval = check.integer("n_eval", n_eval, minimum=2, maximum=MAX_EVAL)
         t_eval = np.linspace(t0, t1, int(n_eval))
     elif t_eval is not None:
         t_eval = check.finite_array("t_eval", t_eval)

@@ -271,7 +271,14 @@ def _device_problem(args: argparse.Namespace, device, name: str) -> Problem:  # 
     else:
         t_m = groups.t_m
     if groups is not None:
-        check_groups(groups, field.eps, physical=True)
+        check_groups(groups, field.eps, physical=True, device=device)
+    lo, hi = T_M_RANGE
+    if not (math.isfinite(t_m) and lo <= t_m <= hi):
+        raise ParameterError(
+            f"{device.source}: links.length, links.c_t, field.b_x, links.magnetic_moment",
+            f"t_m = {t_m:g} s", f"a time unit t_m = 4 c_t l^3/(3 b_x |h_N|) in [{lo:g}, {hi:g}] s",
+            "the device's values overflow or underflow double precision",
+        )  # fmt: skip
     given = frozenset({"eps"} if args.eps is not None else ())
     f_given = f if args.omega is None else None
     return Problem(
@@ -378,18 +385,31 @@ def check_physical_flags(args: argparse.Namespace) -> None:
             )
 
 
-def check_groups(groups: DimensionlessGroups, eps: float, *, physical: bool) -> None:
-    """The numerical-range policy on the dimensionless groups (``GROUP_RANGES``)."""
+def check_groups(
+    groups: DimensionlessGroups, eps: float, *, physical: bool, device: object = None
+) -> None:
+    """The numerical-range policy on the dimensionless groups (``GROUP_RANGES``); the messages
+    name the flags, or the values of ``device``'s file that the groups come from."""
     src = {
         "alpha": "--stiffness, --bx, --h2" if physical else "--alpha",
         "beta": "--h1, --h2" if physical else "--beta",
         "omega": "--omega, t_m" if physical else "--omega",
         "eps": "--eps",
     }
+    t_m_from = "--length, --c-t/--radius/--viscosity, --bx, --h2"
+    if device is not None:
+        s = device.source  # type: ignore[attr-defined]
+        src = {
+            "alpha": f"{s}: joint1.stiffness, field.b_x, links[2].magnetic_moment",
+            "beta": f"{s}: links[1].magnetic_moment, links[2].magnetic_moment",
+            "omega": "--frequency, t_m",
+            "eps": f"--eps or {s}: field.b_y",
+        }
+        t_m_from = f"{s}: links.length, links.c_t, field.b_x, links[2].magnetic_moment"
     lo, hi = T_M_RANGE
     if not (math.isfinite(groups.t_m) and lo <= groups.t_m <= hi):
         raise ParameterError(
-            "--length, --c-t/--radius/--viscosity, --bx, --h2",
+            t_m_from,
             f"t_m = {groups.t_m:g} s",
             f"a time unit t_m = 4 c_t l^3/(3 b_x h2) in [{lo:g}, {hi:g}] s",
             "the physical flags overflow or underflow double precision",

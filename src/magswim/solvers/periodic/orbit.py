@@ -84,6 +84,9 @@ from magswim.solvers.periodic.result import PeriodicOrbit
 #: Numbers of harmonics ``K`` tried by the adaptive solver (``M = 2K + 1`` nodes, or ``M = K``
 #: nodes of the half period for the half-wave symmetric orbits of the paper's field).
 HARMONIC_LEVELS = (8, 12, 16, 24, 32, 48, 64)
+#: Most harmonics of a fixed ``n_harmonics`` (or ``max_harmonics``): four times the adaptive
+#: solver's last level (a larger ``K`` asks NumPy for arrays beyond its maximum size).
+MAX_FIXED_HARMONICS = 256
 
 #: Floquet methods: ``"hill"`` (eigenvalues of the harmonic-balance Newton matrix) and
 #: ``"magnus"`` (monodromy matrix by a 4th-order Magnus integration of the variational equation).
@@ -105,8 +108,10 @@ BLAS_SINGLE_THREAD_FROM = 64
 
 def _levels(n_harmonics: int | None, max_harmonics: int) -> tuple[int, ...]:
     if n_harmonics is not None:
-        return (check.integer("n_harmonics", n_harmonics, minimum=1),)
-    max_harmonics = check.integer("max_harmonics", max_harmonics, minimum=HARMONIC_LEVELS[0])
+        return (check.integer("n_harmonics", n_harmonics, minimum=1, maximum=MAX_FIXED_HARMONICS),)
+    max_harmonics = check.integer(
+        "max_harmonics", max_harmonics, minimum=HARMONIC_LEVELS[0], maximum=MAX_FIXED_HARMONICS
+    )
     return tuple(k for k in HARMONIC_LEVELS if k <= max_harmonics)
 
 

@@ -1,0 +1,56 @@
+"""A :class:`~magswim.parameters.device_spec.Device` written as a TOML device file (SI values
+with their units), readable by :func:`magswim.parameters.device.parse_device`."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from magswim.parameters.device_spec import WAVE_KEYS
+
+if TYPE_CHECKING:  # pragma: no cover
+    from magswim.parameters.device_spec import Device
+
+
+def toml_str(text: str) -> str:
+    """``text`` as a TOML basic string (quotes and backslashes escaped)."""
+    return '"' + str(text).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def device_toml(device: Device) -> str:
+    """The TOML text of ``device`` (:meth:`Device.to_toml`)."""
+    out = [f"name = {toml_str(device.name)}"]
+    if device.description:
+        out.append(f"description = {toml_str(device.description)}")
+    out += ["", "[fluid]", f'viscosity = "{device.viscosity!r} Pa s"']
+    for link in device.links:
+        out += [
+            "",
+            "[[links]]",
+            f'length = "{link.length!r} m"',
+            f'c_t = "{link.c_t!r} Pa s"',
+            f"drag_ratio = {link.drag_ratio!r}",
+            f'magnetic_moment = "{link.magnetic_moment!r} A m^2"',
+        ]
+    for j in device.joints:
+        out += ["", "[[joints]]"]
+        if j.stiffness is not None:
+            out.append(f'stiffness = "{j.stiffness!r} N m"')
+        else:
+            out += [f'k_tilde = "{j.k_tilde!r} N/m"', f'l0 = "{j.l0!r} m"', f'b = "{j.b!r} m"']
+    fs = device.field
+    out += ["", "[field]", f'b_x = "{fs.b_x!r} T"']
+    if not (fs.b_y_cos or fs.b_y_sin):
+        out.append(f'b_y = "{fs.b_y!r} T"')
+    if fs.frequency is not None:
+        out.append(f'frequency = "{fs.frequency!r} Hz"')
+    for key in WAVE_KEYS:
+        if getattr(fs, key):
+            out.append(f"{key} = [{', '.join(repr(c) for c in getattr(fs, key))}]")
+    if device.sources:
+        out += ["", "[sources]"] + [
+            f"{toml_str(k)} = {toml_str(v)}" for k, v in device.sources.items()
+        ]
+    return "\n".join(out) + "\n"
+
+
+__all__ = ["device_toml", "toml_str"]
