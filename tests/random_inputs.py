@@ -28,9 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-#: Upper bound on one command's wall time [s]: a hang detector on the shared 2-core machine
-#: (the slowest valid inputs, a waveform of a few harmonics or a fit, take 10-40 s under load).
-BOUND_S = 150.0
+#: Upper bound on one command's CPU time [s]: a hang detector (CPU time, not wall time, so that
+#: the bound means the same on the shared 2-core machine at any load; the slowest valid inputs,
+#: a waveform of 9 harmonics or a design, take about a minute of CPU).
+BOUND_S = 120.0
 
 # ------------------------------------------------------------------ value pools
 GOOD_NUMBERS = ["1", "0.5", "2", "5", "10", "0.1", "3.3"]
@@ -108,7 +109,7 @@ def device_text(rng: np.random.Generator, p_bad: float) -> str:
             out.append(f"stiffness = {_toml_value(val(STIFFNESSES, 0))}")
     out += ["[field]", f"b_x = {_toml_value(val(FIELDS, 0))}"]
     if rng.random() < 0.2:
-        h = int(rng.choice([1, 2, 3, 16, 17, 64, 65]))
+        h = int(rng.choice([1, 2, 3, 9, 10, 64, 65]))
         coeffs = [round(float(c), 4) for c in rng.normal(0, 0.3, h)]
         if rng.random() < p_bad * 0.3:
             coeffs[rng.integers(h)] = _pick(rng, ["x", "1 mT", "1 m", True])  # type: ignore[call-overload]
@@ -281,7 +282,7 @@ def _gen(rng: np.random.Generator, command: str, p_bad: float) -> Input:
                 "--harmonics",
                 ["1", "2"],
                 p_bad,
-                ["0", "16", "17", "64", "65", "1000", "x", "-1"],
+                ["0", "10", "16", "17", "64", "65", "1000", "x", "-1"],
             )
         )
         if rng.random() < 0.5:
@@ -337,6 +338,9 @@ def inputs(
     return out
 
 
+#: Rates of bad values of the 2,000-input run: every command, the ones that optimise or fit
+#: mostly with a bad value (a valid design takes a minute of CPU; unit tests cover those paths).
+RUN_P_BAD = {"fit": 0.9, "design": 0.97, "waveform": 0.9, "animate": 0.8}
 #: Rates of bad values for a fast sample (the default suite): the commands that optimise or fit
 #: (tens of seconds when their input is valid) get bad values only.
 FAST_P_BAD = {"fit": 1.0, "design": 1.0, "waveform": 1.0, "animate": 1.0, "curve": 0.8}
@@ -358,7 +362,8 @@ class _Hang(BaseException):
 
 
 def run(argv: list[str], bound: float = BOUND_S) -> tuple[int | None, str, str, float]:
-    """``magswim argv`` in this process: exit status (None for a hang), stdout, stderr, wall."""
+    """``magswim argv`` in this process: exit status (None for a hang), stdout, stderr, wall
+    time; stopped after ``bound`` seconds of CPU time (``run.cpu_s``: the CPU time used)."""
     from magswim.cli.main import main
 
     out, err = io.StringIO(), io.StringIO()
@@ -366,9 +371,10 @@ def run(argv: list[str], bound: float = BOUND_S) -> tuple[int | None, str, str, 
     def alarm(signum, frame):  # noqa: ANN001, ARG001
         raise _Hang
 
-    old = signal.signal(signal.SIGALRM, alarm)
-    signal.setitimer(signal.ITIMER_REAL, bound)
+    old = signal.signal(signal.SIGPROF, alarm)
+    signal.setitimer(signal.ITIMER_PROF, bound)  # CPU time: the bound holds at any load
     t0 = time.monotonic()
+    c0 = time.process_time()
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
@@ -378,16 +384,17 @@ def run(argv: list[str], bound: float = BOUND_S) -> tuple[int | None, str, str, 
     except _Hang:
         rc = None
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, old)
+    run.cpu_s = time.process_time() - c0  # type: ignore[attr-defined]
     return rc, out.getvalue(), err.getvalue(), time.monotonic() - t0
 
 
 def check(argv: list[str], rc: int | None, out: str, err: str, wall: float,
           bound: float = BOUND_S) -> str | None:  # fmt: skip
     """``None`` when the outcome keeps the contract, else what is wrong."""
-    if rc is None or wall > bound:
-        return f"hang: more than {bound:g} s"
+    if rc is None:
+        return f"hang: more than {bound:g} s of CPU time"
     if "Traceback" in err or "Traceback" in out:
         return "traceback"
     if rc == 0:
@@ -420,7 +427,8 @@ def run_inputs(items: list[Input], bound: float = BOUND_S, log=None) -> list[dic
             rc, out, err, wall = run(argv, bound)
             problem = check(argv, rc, out, err, wall, bound)
         rec = {"index": k, "command": item.command, "argv": item.argv, "files": item.files,
-               "rc": rc, "wall_s": round(wall, 3), "problem": problem,
+               "rc": rc, "wall_s": round(wall, 3), "cpu_s": round(run.cpu_s, 3),
+               "problem": problem,
                "stderr": err[-2000:]}  # fmt: skip
         records.append(rec)
         if log is not None:
@@ -435,9 +443,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--count", type=int, default=2000)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--start", type=int, default=0, help="skip the first inputs")
+    p.add_argument("--stop", type=int, default=None, help="stop before this input")
     p.add_argument("--report", default="random-inputs.json")
     args = p.parse_args(argv)
-    items = inputs(args.count, args.seed)[args.start :]
+    items = inputs(args.count, args.seed, p_bad=RUN_P_BAD)[args.start : args.stop]
     t0 = time.monotonic()
     bad = 0
 
@@ -446,7 +455,8 @@ def main(argv: list[str] | None = None) -> int:
         bad += rec["problem"] is not None
         status = rec["problem"] or "ok"
         print(f"[{rec['index'] + args.start}] {time.monotonic() - t0:8.1f} s "
-              f"{rec['wall_s']:7.2f} s {rec['command']:9s} rc={rec['rc']} {status}",
+              f"{rec['wall_s']:7.2f} s {rec['cpu_s']:7.2f} s cpu {rec['command']:9s} "
+              f"rc={rec['rc']} {status}",
               file=sys.stderr, flush=True)  # fmt: skip
 
     records = run_inputs(items, log=log)

@@ -26,6 +26,9 @@ def test_devices_lists_and_shows_presets(capsys):
     assert code == 0 and {"example", "dreyfus2005", "pak2011"} <= names
     code, out, _ = run(["devices", "--show", "example"], capsys)
     assert code == 0 and parse_device(out).groups()["alpha"] == pytest.approx(6.0)
+    # --json with --show: one JSON object (the randomised run found the TOML printed instead)
+    code, js, _ = run(["devices", "--show", "example", "--json"], capsys)
+    assert code == 0 and json.loads(js) == {"name": "example", "toml": out}
 
 
 def test_curve_json_matches_library_and_writes_files(tmp_path, capsys):
@@ -132,7 +135,9 @@ BAD = [
     ),  # fmt: skip
     (["design", "--device", "example", "--vary", "frequency", "--tolerance", "x=200"], "tolerance"),
     (["design", "--device", "example", "--vary", "frequency", "--max-frequency", "0"], "frequency"),
-]
+    (["design", "--device", "pak2011", "--vary", "joint1.stiffness", "--max-frequency=1e-9"],
+     "the device's frequency"),  # issue 21: SciPy's "An upper bound is less than ..." before
+]  # fmt: skip
 
 
 @pytest.mark.parametrize(

@@ -346,4 +346,6 @@ def test_random_command_lines():
 
 @pytest.mark.slow
 def test_random_command_lines_many():
-    _random_run(2000, 1, 0.5)
+    import random_inputs as ri
+
+    _random_run(2000, 1, ri.RUN_P_BAD)

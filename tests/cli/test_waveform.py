@@ -79,7 +79,7 @@ def test_device_with_physical_limits(capsys):
         (["--vary-bx", "--max-field", "0.9"], "max-field"),  # |B| <= 0.9 b_x: below the mean
         (["--out", "/proc/no/such/dir"], "No such file"),  # refused before the optimisation
         # issue 21: one limit of harmonics with device files (was a hang), the computed range
-        (["--harmonics", "17"], "--harmonics=17: must be an integer in [1, 16]"),
+        (["--harmonics", "10"], "--harmonics=10: must be an integer in [1, 9]"),
         (["--harmonics", "64"], "--harmonics"),
         (["--harmonics", "1000"], "--harmonics"),
         (["--eps-max", "1e-320"], "--eps-max=1e-320: must be in [0.001, 10]"),

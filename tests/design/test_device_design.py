@@ -89,6 +89,14 @@ def test_bad_design_requests(kwargs, match):
         design_device(load_device("example"), **kwargs)
 
 
+def test_a_frequency_limit_below_the_device_frequency_is_named():
+    # issue 21: --max-frequency=1e-9 gave SciPy's "An upper bound is less than the
+    # corresponding lower bound" (the device's own best frequency searched above the limit)
+    dev = load_device("example").with_values({"field.frequency": 10.0})
+    with pytest.raises(ParameterError, match=r"max_frequency=1e-09: must be >= the device's"):
+        design_device(dev, ["joint1.stiffness"], max_frequency=1e-9)
+
+
 def _chain_text(n: int, lengths: str = "10 um") -> str:
     link = f'[[links]]\nlength = "{lengths}"\nc_t = "1.5 mPa s"\nmagnetic_moment = "1e-14 A m^2"\n'
     joints = '[[joints]]\nstiffness = "1.875e-17 N m"\n' * (n - 1)

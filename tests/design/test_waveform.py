@@ -151,7 +151,7 @@ def test_peak_values_against_a_dense_grid():
         (dict(max_frequency=-1.0), "max_frequency"),
         # issue 21: the limits of the work (harmonics) and of the computed range, not a hang or
         # a ZeroDivisionError (eps_max**2 = 0) or NumPy's overflow
-        (dict(harmonics=MAX_HARMONICS + 1), r"harmonics=17: must be an integer in \[1, 16\]"),
+        (dict(harmonics=MAX_HARMONICS + 1), r"harmonics=10: must be an integer in \[1, 9\]"),
         (dict(harmonics=1000), "harmonics"),
         (dict(eps_max=1e-320), r"eps_max=.*in \[0.001, 10\]"),
         (dict(eps_max=1e300), "eps_max"),

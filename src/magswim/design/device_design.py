@@ -305,9 +305,22 @@ def design_device(
     if max_frequency is not None:
         if not (math.isfinite(max_frequency) and max_frequency > 0):
             raise ParameterError("max_frequency", max_frequency, "> 0 [Hz]")
+        if (
+            "frequency" not in vary
+            and device.field.frequency is not None
+            and (device.field.frequency > max_frequency)
+        ):
+            raise ParameterError(
+                "max_frequency", max_frequency,
+                f">= the device's frequency ({device.field.frequency:g} Hz), or frequency among "
+                "the varied parameters",
+            )  # fmt: skip
         f_hi = min(f_hi, max_frequency)
+        # the range searched (also for the device's own best frequency) ends below the limit:
+        # a limit under the default range's lower end takes the range below it
+        f_lo = min(f_lo, f_hi / 2)
         if "frequency" in vary:
-            bounds["frequency"] = (min(f_lo, f_hi / 2), f_hi)
+            bounds["frequency"] = (f_lo, f_hi)
     if "frequency" not in vary and device.field.frequency is None:
         raise ParameterError(
             "vary", ",".join(vary), "to include frequency when the device gives none"

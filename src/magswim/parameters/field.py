@@ -24,9 +24,10 @@ from magswim.parameters.quantities import si
 #: Most harmonics of a field waveform, one limit for every place that takes a number of
 #: harmonics or a list of coefficients: the ``[field]`` waveform of a device file and the
 #: waveform optimisation (:func:`magswim.optimal_waveform`, ``magswim waveform --harmonics``),
-#: whose work grows with the cube of the number of harmonics (``H = 16``: about a minute on one
-#: core). A :class:`FourierField` built in Python may have more.
-MAX_HARMONICS = 16
+#: whose work grows with the cube of the number of harmonics (``H = 16``: two minutes of CPU;
+#: ``H = 9``, the largest of the documented study: about half a minute). A
+#: :class:`FourierField` built in Python may have more.
+MAX_HARMONICS = 9
 
 
 @runtime_checkable

@@ -22,7 +22,10 @@ examples:
 
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--show", metavar="NAME", help="print the TOML file of one preset")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--json", action="store_true",
+        help="print one JSON object (with --show: the name and the file's text)",
+    )  # fmt: skip
     parser.set_defaults(func=run)
 
 
@@ -36,7 +39,11 @@ def run(args: argparse.Namespace) -> int:
     if args.show is not None:
         if args.show not in names:
             raise ParameterError("--show", args.show, f"a preset ({', '.join(names)})")
-        print(resources.files(PRESET_PACKAGE).joinpath(f"{args.show}.toml").read_text(), end="")
+        text = resources.files(PRESET_PACKAGE).joinpath(f"{args.show}.toml").read_text()
+        if args.json:  # one JSON object, as --json promises (the file's text in "toml")
+            print_json({"name": args.show, "toml": text})
+        else:
+            print(text, end="")
         return 0
     devices = [load_device(n) for n in names]
     if args.json:
