@@ -28,7 +28,8 @@ def test_devices_lists_and_shows_presets(capsys):
     assert code == 0 and parse_device(out).groups()["alpha"] == pytest.approx(6.0)
     # --json with --show: one JSON object (the randomised run found the TOML printed instead)
     code, js, _ = run(["devices", "--show", "example", "--json"], capsys)
-    assert code == 0 and json.loads(js) == {"name": "example", "toml": out}
+    doc = json.loads(js)
+    assert code == 0 and doc["name"] == "example" and doc["toml"] == out
 
 
 def test_curve_json_matches_library_and_writes_files(tmp_path, capsys):

@@ -33,7 +33,7 @@ from magswim.model.magnetics import LinkMoments, Magnetics
 from magswim.model.rft import LocalRFT
 from magswim.parameters import units
 from magswim.parameters.field import Field, FourierField, OscillatingField
-from magswim.parameters.swimmer import Swimmer
+from magswim.parameters.swimmer import Swimmer, checked_drag_ratio
 
 _RFT = LocalRFT()
 _MOMENTS = LinkMoments()
@@ -212,7 +212,7 @@ class ChainModel:
         omega = check.finite_array("omega", omega, positive_only=True)
         if np.any(eps < 0):
             raise ParameterError("eps", eps, ">= 0")
-        drag_ratio = check.positive("drag_ratio", drag_ratio)
+        drag_ratio = checked_drag_ratio(drag_ratio)
         alpha, beta, eps, omega = np.broadcast_arrays(alpha, beta, eps, omega)
         shape = alpha.shape
         if shape == ():
@@ -234,7 +234,7 @@ class ChainModel:
             raise ParameterError("field.b_x", field.b_x, "1 (the dimensionless unit of field)")
         alpha = check.finite_array("alpha", alpha)
         beta = check.finite_array("beta", beta)
-        drag_ratio = check.positive("drag_ratio", drag_ratio)
+        drag_ratio = checked_drag_ratio(drag_ratio)
         shape = np.broadcast_shapes(alpha.shape, beta.shape, field.batch_shape)
         alpha, beta = np.broadcast_to(alpha, shape), np.broadcast_to(beta, shape)
         if shape == ():

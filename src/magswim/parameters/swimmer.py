@@ -28,6 +28,20 @@ from magswim.errors import ParameterError
 from magswim.parameters import units
 from magswim.parameters.quantities import si
 
+#: Range of the drag ratio ``c_n/c_t`` (slender bodies: about 2; the closed forms divide by
+#: products of the drag coefficients, which underflow far outside this range).
+DRAG_RATIO_RANGE = (1e-6, 1e6)
+
+
+def checked_drag_ratio(value: object) -> float:
+    """``value`` as a drag ratio ``c_n/c_t`` in :data:`DRAG_RATIO_RANGE`, else a
+    :class:`~magswim.errors.ParameterError` naming ``drag_ratio``."""
+    v = check.positive("drag_ratio", value)
+    lo, hi = DRAG_RATIO_RANGE
+    if not lo <= v <= hi:
+        raise ParameterError("drag_ratio", value, f"in [{lo:g}, {hi:g}] (c_n/c_t)")
+    return v
+
 
 def drag_coefficient(viscosity: float, length: float, radius: float) -> float:
     """Axial resistive-force coefficient ``c_t = 2 pi mu / ln(l/a)`` (paper, eq. 1).
@@ -112,7 +126,7 @@ class Swimmer:
         object.__setattr__(self, "magnetizations", tuple(float(v) for v in mags))
         object.__setattr__(self, "stiffnesses", tuple(float(v) for v in ks))
         object.__setattr__(self, "c_t", check.positive("c_t", self.c_t))
-        object.__setattr__(self, "drag_ratio", check.positive("drag_ratio", self.drag_ratio))
+        object.__setattr__(self, "drag_ratio", checked_drag_ratio(self.drag_ratio))
 
     # ------------------------------------------------------------------ constructors
     @classmethod

@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--show", args.show, f"a preset ({', '.join(names)})")
         text = resources.files(PRESET_PACKAGE).joinpath(f"{args.show}.toml").read_text()
         if args.json:  # one JSON object, as --json promises (the file's text in "toml")
-            print_json({"name": args.show, "toml": text})
+            print_json(NAME, {"name": args.show, "toml": text})
         else:
             print(text, end="")
         return 0
