@@ -212,16 +212,53 @@ def _joint(source: str, i: int, raw: object) -> Joint:
     return Joint(k_tilde=k_tilde, l0=l0, b=b)
 
 
-def parse_device(text: str, source: str = "<string>") -> Device:
-    """A :class:`Device` from TOML text; ``source`` names it in error messages."""
+def _toml(text: str, source: str) -> dict:
+    """The TOML document, or one error line (also for nesting deeper than the parser's
+    recursion)."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(source, "", "a valid TOML device file", str(exc)) from None
     except RecursionError:  # tomllib parses nested arrays and tables recursively
         raise ParameterError(
             source, "", "a valid TOML device file", "arrays or tables nested too deeply"
         ) from None
+
+
+def _field(source: str, data: Mapping) -> FieldSpec:
+    """The ``[field]`` table: ``b_x``, ``b_y`` (or a waveform), ``frequency``."""
+    if "field" not in data:
+        raise ParameterError(f"{source}: field", None, "given ([field] with b_x and b_y)")
+    ft = _table(source, "field", data["field"], {**_FIELD_KINDS, **dict.fromkeys(_WAVE_KEYS)})
+    b_x = _positive(
+        source, "field", "b_x", _required(source, "field", ft, "b_x", "magnetic_field"), "T"
+    )
+    wave = {k: _wave(source, ft, k, b_x) for k in _WAVE_KEYS if k in ft}
+    if "b_y" in ft and ("b_y_cos" in wave or "b_y_sin" in wave):
+        raise ParameterError(
+            f"{source}: field.b_y", ft["b_y"], "not given with b_y_cos/b_y_sin (they give b_y(t))"
+        )
+    if "b_y_cos" in wave or "b_y_sin" in wave:
+        b_y = b_x * math.sqrt(sum(c * c for k in ("b_y_cos", "b_y_sin") for c in wave.get(k, ())))
+    else:
+        b_y = _required(source, "field", ft, "b_y", "magnetic_field")
+    if b_y < 0:
+        raise ParameterError(f"{source}: field.b_y", ft["b_y"], ">= 0 [T]")
+    freq = None
+    if "frequency" in ft:
+        freq = _positive(
+            source,
+            "field",
+            "frequency",
+            _value(source, "field", ft, "frequency", "frequency"),
+            "Hz",
+        )
+    return FieldSpec(b_x, b_y, freq, **wave)
+
+
+def parse_device(text: str, source: str = "<string>") -> Device:
+    """A :class:`Device` from TOML text; ``source`` names it in error messages."""
+    data = _toml(text, source)
     unknown = sorted(set(data) - _TOP_KEYS)
     if unknown:
         raise ParameterError(
@@ -250,32 +287,7 @@ def parse_device(text: str, source: str = "<string>") -> Device:
             f"{source}: joints", raw_joints, f"{n - 1} [[joints]] table(s) for {n} links"
         )
     joints = tuple(_joint(source, i + 1, r) for i, r in enumerate(raw_joints))
-    if "field" not in data:
-        raise ParameterError(f"{source}: field", None, "given ([field] with b_x and b_y)")
-    ft = _table(source, "field", data["field"], {**_FIELD_KINDS, **dict.fromkeys(_WAVE_KEYS)})
-    b_x = _positive(
-        source, "field", "b_x", _required(source, "field", ft, "b_x", "magnetic_field"), "T"
-    )
-    wave = {k: _wave(source, ft, k, b_x) for k in _WAVE_KEYS if k in ft}
-    if "b_y" in ft and ("b_y_cos" in wave or "b_y_sin" in wave):
-        raise ParameterError(
-            f"{source}: field.b_y", ft["b_y"], "not given with b_y_cos/b_y_sin (they give b_y(t))"
-        )
-    if "b_y_cos" in wave or "b_y_sin" in wave:
-        b_y = b_x * math.sqrt(sum(c * c for k in ("b_y_cos", "b_y_sin") for c in wave.get(k, ())))
-    else:
-        b_y = _required(source, "field", ft, "b_y", "magnetic_field")
-    if b_y < 0:
-        raise ParameterError(f"{source}: field.b_y", ft["b_y"], ">= 0 [T]")
-    freq = None
-    if "frequency" in ft:
-        freq = _positive(
-            source,
-            "field",
-            "frequency",
-            _value(source, "field", ft, "frequency", "frequency"),
-            "Hz",
-        )
+    field = _field(source, data)
     srcs = data.get("sources", {})
     if not isinstance(srcs, dict) or not all(isinstance(v, str) for v in srcs.values()):
         raise ParameterError(f"{source}: sources", srcs, "a table of texts")
@@ -287,7 +299,7 @@ def parse_device(text: str, source: str = "<string>") -> Device:
         viscosity=math.nan if viscosity is None else viscosity,
         links=links,
         joints=joints,
-        field=FieldSpec(b_x, b_y, freq, **wave),
+        field=field,
         source=source,
         description=data.get("description", ""),
         sources=dict(srcs),
