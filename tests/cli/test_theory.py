@@ -96,3 +96,18 @@ def test_every_flag_help_gives_unit(cmd):
     assert actions
     for a in actions:
         assert any(u in a.help for u in ("dimensionless", "1/t_m", "no unit", "[Hz]")), a.dest
+
+
+def test_theory_of_a_device_file_with_a_frequency(capsys):
+    # the randomised run: `theory --device pak2011` (a file with frequency = 35 Hz) was an
+    # internal error in the text output (the flag's frequency, None, printed). V at the file's
+    # frequency is the leading order eq. (8) there: the f_v of the file is 35 Hz, so V = V_max
+    from magswim.cli.main import main
+
+    assert main(["theory", "--device", "pak2011", "--json"]) == 0
+    ph = json.loads(capsys.readouterr().out)["physical"]
+    assert ph["frequency_Hz"] == 35.0
+    assert ph["V_m_per_s"] == pytest.approx(ph["V_max_m_per_s"], rel=1e-3)
+    assert main(["theory", "--device", "pak2011"]) == 0
+    out = capsys.readouterr().out
+    assert "at f = 35 Hz: V = " in out

@@ -86,6 +86,7 @@ def _device_inputs(args: argparse.Namespace) -> tuple[float, float, float | None
     if f is not None and not f > 0:
         raise ParameterError("--frequency", args.frequency, "> 0 [Hz]")
     g = d.groups(frequency=f)
+    f = d.field.frequency if f is None else f  # the file's frequency gives omega too
     scales = {"t_m_s": g["t_m"], "t_k_s": g["t_k"], "l_m": d.links[0].length, "eps": g["eps"],
               "frequency_Hz": f, "device": d.name}  # fmt: skip
     return g["alpha"], g["beta"], g.get("omega"), scales
