@@ -40,20 +40,24 @@ value (relative half-width above 100 %).
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 from scipy import optimize, stats
 
-from magswim._numerics import jacobian
 from magswim.design.curve import device_curve
+from magswim.design.fit_data import (  # noqa: F401 - re-exported: the fit's data
+    MAX_BYTES,
+    MAX_ROWS,
+    MAX_SPEED_UM_PER_S,
+    MIN_RELATIVE_ERROR,
+    SpeedData,
+    read_speed_csv,
+)
+from magswim.design.fit_result import FitResult, FittedParameter, parameter_values
 from magswim.errors import NumericalError, ParameterError
 from magswim.parameters.device import Device, parameter_unit
-from magswim.parameters.quantities import key_suffix
 
 #: Relative singular value below which a direction of the parameters is not determined.
 IDENTIFIABILITY_RTOL = 1e-6
@@ -68,245 +72,7 @@ MAX_EVALUATIONS = 200
 FAR_FROM_START = 2.0
 #: Correlation magnitude above which two parameters are flagged as nearly not separable.
 HIGH_CORRELATION = 0.999
-#: Largest data file read [bytes] and number of rows: a speed curve has tens of points, and each
-#: model evaluation solves every row (1000 rows take about a second per evaluation).
-MAX_BYTES = 1_000_000
-MAX_ROWS = 1000
-#: Speeds and errors [um/s] magswim accepts: magnitudes up to 1e9 um/s (1 km/s), errors at least
-#: 1e-9 of the largest speed (the model's own accuracy; a smaller error could not be met).
-MAX_SPEED_UM_PER_S = 1e9
-MIN_RELATIVE_ERROR = 1e-9
-
 _SIGNED = {"magnetic_moment", "stiffness"}  # quantities that may be negative
-_COLUMNS = ("frequency_Hz", "speed_um_per_s", "speed_err_um_per_s")
-
-
-@dataclass(frozen=True)
-class SpeedData:
-    """A measured speed-frequency curve, SI units: ``frequency`` [Hz], ``speed`` [m/s],
-    ``error`` [m/s] (``None``: unweighted)."""
-
-    frequency: np.ndarray
-    speed: np.ndarray
-    error: np.ndarray | None = None
-    source: str = "<data>"
-
-    def __post_init__(self) -> None:
-        f = np.asarray(self.frequency, dtype=float)
-        v = np.asarray(self.speed, dtype=float)
-        name = self.source
-        if f.ndim != 1 or f.shape != v.shape or f.size == 0:
-            raise ParameterError(f"{name}: columns", f.shape, "equal-length 1-D columns")
-        if not (np.all(np.isfinite(f)) and np.all(np.isfinite(v))):
-            raise ParameterError(f"{name}: values", "NaN/inf", "finite numbers")
-        if np.any(f <= 0):
-            raise ParameterError(f"{name}: frequency_Hz", float(f[f <= 0][0]), "> 0 [Hz]")
-        if np.unique(f).size != f.size:
-            dup = float(f[np.flatnonzero(np.diff(np.sort(f)) == 0)[0]])
-            raise ParameterError(f"{name}: frequency_Hz", dup, "distinct frequencies (duplicated)")
-        vmax = MAX_SPEED_UM_PER_S * 1e-6
-        if np.any(np.abs(v) > vmax):
-            big = float(v[np.abs(v) > vmax][0]) * 1e6
-            raise ParameterError(
-                f"{name}: speed_um_per_s", big, f"|speed| <= {MAX_SPEED_UM_PER_S:g} um/s"
-            )
-        object.__setattr__(self, "frequency", f)
-        object.__setattr__(self, "speed", v)
-        if self.error is not None:
-            e = np.asarray(self.error, dtype=float)
-            if e.shape != f.shape or not np.all(np.isfinite(e)) or np.any(e <= 0):
-                raise ParameterError(f"{name}: speed_err_um_per_s", "", "finite values > 0")
-            lo = MIN_RELATIVE_ERROR * float(np.max(np.abs(v)))
-            bad = (e < lo) | (e > vmax)
-            if np.any(bad):
-                raise ParameterError(
-                    f"{name}: speed_err_um_per_s",
-                    float(e[bad][0]) * 1e6,
-                    f"in [{lo * 1e6:.3g}, {MAX_SPEED_UM_PER_S:g}] um/s (at least "
-                    f"{MIN_RELATIVE_ERROR:g} of the largest speed: the model's accuracy)",
-                )
-            object.__setattr__(self, "error", e)
-
-
-def read_speed_csv(path: str | Path) -> SpeedData:
-    """Read ``frequency_Hz``, ``speed_um_per_s`` and optional ``speed_err_um_per_s`` columns.
-
-    The file must be a regular file of at most :data:`MAX_BYTES` bytes and
-    :data:`MAX_ROWS` rows (UTF-8, a byte-order mark allowed); every row has one cell per
-    header column. Errors name the file, the line and the columns found.
-    """
-    path = Path(path)
-    name = path.name
-    try:
-        if not path.is_file():
-            what = "no such file" if not path.exists() else "not a regular file"
-            raise ParameterError("data", str(path), "a CSV file", what)
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise ParameterError(
-                "data", str(path), f"a CSV file of at most {MAX_BYTES} bytes", f"{size} bytes"
-            )
-        with path.open("rb") as fh:
-            raw = fh.read(MAX_BYTES + 1)
-        if len(raw) > MAX_BYTES:
-            raise ParameterError("data", str(path), f"a CSV file of at most {MAX_BYTES} bytes")
-        text = raw.decode("utf-8-sig")
-        reader = csv.reader(text.splitlines())
-        header = [h.strip() for h in next(reader, [])]
-        rows: list[tuple[int, list[str]]] = []
-        for cells in reader:
-            if not any(c.strip() for c in cells):
-                continue  # a blank line
-            if len(rows) >= MAX_ROWS:
-                raise ParameterError(
-                    f"{name}", f"more than {MAX_ROWS} rows", f"at most {MAX_ROWS} data rows"
-                )
-            rows.append((reader.line_num, cells))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ParameterError("data", str(path), "a readable UTF-8 CSV file", str(exc)) from None
-    found = ", ".join(header) if any(header) else "none"
-    for need in _COLUMNS[:2]:
-        if need not in header:
-            raise ParameterError(
-                f"{name}: {need}", None, "a column of the CSV file", f"columns found: {found}"
-            )
-    if not rows:
-        raise ParameterError(f"{name}", "", "a CSV file with a header and at least one row")
-    weighted = _COLUMNS[2] in header
-    index = {c: header.index(c) for c in _COLUMNS if c in header}
-
-    def num(cells: list[str], col: str, line: int) -> float:
-        text = cells[index[col]].strip()
-        try:
-            v = float(text)
-        except ValueError:
-            raise ParameterError(f"{name}: line {line} {col}", text, "a number") from None
-        if not math.isfinite(v):
-            raise ParameterError(f"{name}: line {line} {col}", text, "a finite number")
-        return v
-
-    for line, cells in rows:
-        if len(cells) != len(header):
-            raise ParameterError(
-                f"{name}: line {line}",
-                ",".join(cells),
-                f"{len(header)} cells, one per header column ({found})",
-                f"{len(cells)} found",
-            )
-    f = [num(c, "frequency_Hz", i) for i, c in rows]
-    v = [num(c, "speed_um_per_s", i) * 1e-6 for i, c in rows]
-    e = [num(c, _COLUMNS[2], i) * 1e-6 for i, c in rows] if weighted else None
-    return SpeedData(np.array(f), np.array(v), None if e is None else np.array(e), name)
-
-
-@dataclass(frozen=True)
-class FittedParameter:
-    """One fitted parameter [SI]: value, standard error and 95 % interval (``ci_method`` says
-    whether from the profile likelihood or the Jacobian)."""
-
-    path: str
-    value: float
-    unit: str
-    stderr: float
-    ci95: tuple[float, float]
-    ci_method: str
-
-
-@dataclass(frozen=True)
-class FitResult:
-    """The result of :func:`fit_device`.
-
-    ``correlation`` is ordered like ``parameters``; ``identifiable`` is ``False`` when the data
-    do not determine every free parameter: ``combinations`` then lists the products of powers of
-    the parameters that the data do determine, ``free_directions`` those they leave free
-    (exponents of the relative changes, largest 1).
-    ``evaluations`` counts model evaluations (each one batched periodic solve over the
-    frequencies). ``sigma`` is the speed error [m/s] used: estimated from the scatter for an
-    unweighted fit (``None`` for a weighted one). ``warnings`` lists what makes the fit
-    doubtful (module docstring); empty for a sound fit.
-    """
-
-    device: Device
-    data: SpeedData
-    parameters: dict[str, FittedParameter]
-    chi2: float
-    dof: int
-    correlation: np.ndarray
-    identifiable: bool
-    combinations: tuple[str, ...]
-    free_directions: tuple[str, ...]
-    evaluations: int
-    weighted: bool
-    message: str = ""
-    fitted_speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    x: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
-    covariance_x: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)), repr=False)
-    log_scaled: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool), repr=False)
-    scale: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
-    sign: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
-    sigma: float | None = None
-    warnings: tuple[str, ...] = ()
-
-    def predict(self, frequencies: object) -> tuple[np.ndarray, np.ndarray]:
-        """The fitted model's speed [m/s] at ``frequencies`` [Hz] and the half-width of its 95 %
-        confidence band (linear propagation of the parameter covariance, central differences
-        in the fitted variables)."""
-        f = np.atleast_1d(np.asarray(frequencies, dtype=float))
-        base = device_curve(self.device, f)
-        v = np.where(base.ok, base.V_m_per_s, np.nan)
-        if not self.identifiable:
-            return v, np.full_like(v, np.nan)
-        free = list(self.parameters)
-
-        def speeds(x: np.ndarray) -> np.ndarray:
-            pv = _values(x, self.log_scaled, self.sign, self.scale)
-            c = device_curve(self.device.with_values(dict(zip(free, pv, strict=True))), f)
-            return np.where(c.ok, c.V_m_per_s, np.nan)
-
-        jac = jacobian(speeds, self.x, scheme="central", step=1e-5)
-        var = np.einsum("fi,ij,fj->f", jac, self.covariance_x, jac)
-        q = stats.norm.ppf(0.975) if self.weighted else stats.t.ppf(0.975, max(self.dof, 1))
-        return v, q * np.sqrt(np.maximum(var, 0.0))
-
-    @property
-    def reduced_chi2(self) -> float:
-        return self.chi2 / self.dof if self.dof > 0 else math.nan
-
-    def as_json(self) -> dict:
-        """The result as the CLI's JSON object: each parameter's value, standard error and 95 %
-        interval in SI units, the unit in the key (``value_N_m``; docs/output.md)."""
-        params = {}
-        for p in self.parameters.values():
-            u = key_suffix(p.unit)
-            params[p.path] = {
-                f"value_{u}": p.value,
-                f"stderr_{u}": p.stderr,
-                f"ci95_{u}": list(p.ci95),
-                "ci_method": p.ci_method,
-                "unit": p.unit,
-            }
-        return {
-            "device": self.device.name,
-            "parameters": params,
-            "chi2": self.chi2,
-            "dof": self.dof,
-            "reduced_chi2": self.reduced_chi2,
-            "n_points": int(self.data.frequency.size),
-            "weighted": self.weighted,
-            "identifiable": self.identifiable,
-            "identifiable_combinations": list(self.combinations),
-            "undetermined_directions": list(self.free_directions),
-            "correlation": self.correlation.tolist(),
-            "sigma_m_per_s": self.sigma,
-            "warnings": list(self.warnings),
-            "evaluations": self.evaluations,
-        }
-
-
-def _values(x: np.ndarray, log: np.ndarray, sign: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """Parameter values from the fitted variables: ``sign exp(x)`` or ``x scale``."""
-    with np.errstate(over="ignore"):
-        return np.where(log, sign * np.exp(np.where(log, x, 0.0)), x * scale)
 
 
 class _Model:
@@ -348,7 +114,7 @@ class _Model:
         return lo, hi
 
     def values(self, x: np.ndarray) -> np.ndarray:
-        return _values(x, self.log, self.sign, self.scale)
+        return parameter_values(x, self.log, self.sign, self.scale)
 
     def device_at(self, x: np.ndarray) -> Device:
         return self.device.with_values(dict(zip(self.free, self.values(x), strict=True)))

@@ -157,6 +157,60 @@ def _with_progress(rhs, t_span: tuple[float, float]):  # noqa: ANN001, ANN202
     return tracked, bar
 
 
+def _counted_rhs(
+    model: ChainModel,
+    state_shape: tuple[int, ...],
+    rhs: Callable[[float, np.ndarray], np.ndarray] | None,
+    max_nfev: int | None,
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The right-hand side in SciPy's layout (``model.ode``, or the flattened batch), raising
+    :class:`_EvaluationLimit` past ``max_nfev`` calls."""
+    if rhs is None:
+        if model.batch_shape:
+
+            def rhs(t: float, y: np.ndarray) -> np.ndarray:
+                return model.rhs(t, y.reshape(state_shape)).ravel()
+        else:
+            rhs = model.ode
+    if max_nfev is None:
+        return rhs
+    calls = [0]
+    inner = rhs
+
+    def counted(t: float, y: np.ndarray) -> np.ndarray:
+        calls[0] += 1
+        if calls[0] > max_nfev:
+            raise _EvaluationLimit
+        return inner(t, y)
+
+    return counted
+
+
+def _stopped(
+    model: ChainModel,
+    state_shape: tuple[int, ...],
+    max_nfev: int,
+    method: str,
+    rtol: float,
+    atol: float,
+) -> Trajectory:
+    """The trajectory of an integration stopped at its evaluation bound: no states."""
+    return Trajectory(
+        t=np.array([]),
+        q=np.full((0,) + state_shape, np.nan),
+        model=model,
+        status=SolverStatus.INTEGRATION_FAILED,
+        message=f"stopped after {max_nfev} right-hand side evaluations (runaway or too "
+        "stiff; max_nfev bounds the work)",
+        nfev=int(max_nfev),
+        njev=0,
+        nlu=0,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+    )
+
+
 def solve(
     model: ChainModel,
     q0: np.ndarray,
@@ -178,24 +232,7 @@ def solve(
     with status ``INTEGRATION_FAILED`` (a runaway, e.g. an unstable swimmer spinning ever faster).
     """
     state_shape = q0.shape
-    if rhs is None:
-        if model.batch_shape:
-
-            def rhs(t: float, y: np.ndarray) -> np.ndarray:
-                return model.rhs(t, y.reshape(state_shape)).ravel()
-        else:
-            rhs = model.ode
-    counted = rhs
-    if max_nfev is not None:
-        calls = [0]
-        inner = rhs
-
-        def counted(t: float, y: np.ndarray) -> np.ndarray:
-            calls[0] += 1
-            if calls[0] > max_nfev:
-                raise _EvaluationLimit
-            return inner(t, y)
-
+    counted = _counted_rhs(model, state_shape, rhs, max_nfev)
     bar = None
     if progress:
         counted, bar = _with_progress(counted, t_span)
@@ -220,21 +257,7 @@ def solve(
     except _EvaluationLimit:
         if bar is not None:
             bar.close()
-        nan = np.full((0,) + state_shape, np.nan)
-        return Trajectory(
-            t=np.array([]),
-            q=nan,
-            model=model,
-            status=SolverStatus.INTEGRATION_FAILED,
-            message=f"stopped after {max_nfev} right-hand side evaluations (runaway or too "
-            "stiff; max_nfev bounds the work)",
-            nfev=int(max_nfev),
-            njev=0,
-            nlu=0,
-            method=method,
-            rtol=rtol,
-            atol=atol,
-        )
+        return _stopped(model, state_shape, max_nfev, method, rtol, atol)
     if bar is not None:
         bar.update(bar.total - bar.n)
         bar.close()

@@ -311,29 +311,39 @@ def problem_from_args(args: argparse.Namespace) -> Problem:
         return _device_problem(args, load_device(device_flag), str(device_flag))
     drag_ratio = 2.0 if args.drag_ratio is None else args.drag_ratio
     if not physical:  # dimensionless (the default swimmer too)
-        if args.frequency is not None:
-            raise ParameterError(
-                "--frequency", args.frequency, "used with a physical swimmer or --device "
-                "(dimensionless runs take --omega in 1/t_m)",
-            )  # fmt: skip
-        eps = 0.4 if args.eps is None else args.eps
-        if args.alpha is None and args.beta is None:  # the paper's Fig. 1 example
-            alpha, beta = FIG1_ALPHA, 0.0
-            omega = FIG1_OMEGA if args.omega is None else args.omega
-        else:
-            alpha = 0.0 if args.alpha is None else args.alpha
-            beta = 0.0 if args.beta is None else args.beta
-            omega = 1.0 if args.omega is None else args.omega
-        swimmer = Swimmer.from_dimensionless(alpha, beta, drag_ratio=drag_ratio)
-        field = OscillatingField(1.0, eps, omega)
-        groups = dimensionless_groups(swimmer, field.b_x, field.omega, eps)
-        check_groups(groups, eps, physical=False)
-        given = frozenset(
-            k for k in ("alpha", "beta", "eps", "omega") if getattr(args, k) is not None
-        )
-        return Problem(
-            ChainModel(swimmer, field), swimmer, field, groups, "dimensionless", 1.0, given=given
-        )
+        return _dimensionless_problem(args, drag_ratio)
+    return _physical_problem(args, drag_ratio)
+
+
+def _dimensionless_problem(args: argparse.Namespace, drag_ratio: float) -> Problem:
+    """The dimensionless swimmer of ``--alpha --beta --eps --omega`` (the paper's Fig. 1
+    example without any swimmer flag)."""
+    if args.frequency is not None:
+        raise ParameterError(
+            "--frequency", args.frequency, "used with a physical swimmer or --device "
+            "(dimensionless runs take --omega in 1/t_m)",
+        )  # fmt: skip
+    eps = 0.4 if args.eps is None else args.eps
+    if args.alpha is None and args.beta is None:  # the paper's Fig. 1 example
+        alpha, beta = FIG1_ALPHA, 0.0
+        omega = FIG1_OMEGA if args.omega is None else args.omega
+    else:
+        alpha = 0.0 if args.alpha is None else args.alpha
+        beta = 0.0 if args.beta is None else args.beta
+        omega = 1.0 if args.omega is None else args.omega
+    swimmer = Swimmer.from_dimensionless(alpha, beta, drag_ratio=drag_ratio)
+    field = OscillatingField(1.0, eps, omega)
+    groups = dimensionless_groups(swimmer, field.b_x, field.omega, eps)
+    check_groups(groups, eps, physical=False)
+    given = frozenset(k for k in ("alpha", "beta", "eps", "omega") if getattr(args, k) is not None)
+    return Problem(
+        ChainModel(swimmer, field), swimmer, field, groups, "dimensionless", 1.0, given=given
+    )
+
+
+def _physical_problem(args: argparse.Namespace, drag_ratio: float) -> Problem:
+    """The physical two-link swimmer of the physical flags (the ``example`` device's values
+    where a flag is not given)."""
     from magswim.parameters.device import load_device
 
     base = load_device(DEFAULT_DEVICE)
