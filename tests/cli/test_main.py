@@ -125,6 +125,10 @@ def test_a_signal_while_the_command_computes(tmp_path, sig, times):
                             text=True)  # fmt: skip
     try:
         assert proc.stdout.readline() == "READY\n"
+        t0 = time.monotonic()
+        while not _handler_installed(proc.pid, signal.SIGTERM):  # main() has started
+            assert proc.poll() is None and time.monotonic() - t0 < EXIT_S
+            time.sleep(0.001)
         time.sleep(0.3)
         proc.send_signal(sig)
         for i in range(1, times):
