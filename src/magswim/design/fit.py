@@ -197,6 +197,110 @@ def _profile_interval(
     return out[0], out[1]
 
 
+def _checked_free(device: Device, data: SpeedData, free: Sequence[str]) -> list[str]:
+    """The free parameter paths, checked: at least one, distinct, valid, fewer than the data
+    points."""
+    free = list(free)
+    if not free:
+        raise ParameterError("free", free, "at least one parameter path")
+    if len(set(free)) != len(free):
+        raise ParameterError("free", ",".join(free), "distinct parameter paths")
+    for p in free:
+        device.get(p)  # validates the path
+    n = data.frequency.size
+    if n <= len(free):
+        raise ParameterError(
+            "data", f"{n} points", f"more points than free parameters ({len(free)})"
+        )
+    return free
+
+
+def _least_squares(model: _Model, lo_box: np.ndarray, hi_box: np.ndarray, n_free: int):  # noqa: ANN202
+    """The weighted least-squares fit in the box, its status checked (a
+    :class:`~magswim.errors.NumericalError` when it stops without converging)."""
+    sol = optimize.least_squares(
+        model.residuals,
+        model.x0(),
+        bounds=(lo_box, hi_box),
+        method="trf",
+        x_scale="jac",
+        xtol=1e-12,
+        ftol=1e-12,
+        gtol=1e-12,
+        max_nfev=MAX_EVALUATIONS * n_free,
+    )
+    if sol.status <= 0:
+        raise NumericalError(
+            f"the fit did not converge after {sol.nfev} evaluations: {sol.message} (least_squares "
+            f"status {sol.status}); try a start closer to the data or fewer free parameters"
+        )
+    return sol
+
+
+def _identifiability(jac: np.ndarray, rel: np.ndarray, s2: float, free: list[str]):  # noqa: ANN202
+    """Whether the parameters are identifiable (``rel``: the Jacobian in relative changes), the
+    covariance, standard errors and correlation in the fitted variables, and else the
+    combinations the data determine and the directions they leave free."""
+    n = len(free)
+    _, sv, vt = np.linalg.svd(rel, full_matrices=False)
+    rank_ok = bool(sv[-1] > IDENTIFIABILITY_RTOL * sv[0]) if sv[0] > 0 else False
+    combos: tuple[str, ...] = ()
+    free_dirs: tuple[str, ...] = ()
+    cov_x = np.full((n, n), np.nan)
+    if rank_ok:
+        cov_x = s2 * np.linalg.inv(jac.T @ jac)
+        se_x = np.sqrt(np.diag(cov_x))
+        corr = cov_x / np.outer(se_x, se_x)
+    else:
+        se_x = np.full(n, np.inf)
+        corr = np.full((n, n), np.nan)
+        # directions of relative change: right singular vectors with large singular values are
+        # determined by the data, the others leave the speeds unchanged
+        big = sv > IDENTIFIABILITY_RTOL * sv[0]
+        combos = tuple(_power_product(free, v) for v in vt[big])
+        free_dirs = tuple(_power_product(free, v) for v in vt[~big])
+    return rank_ok, cov_x, se_x, corr, combos, free_dirs
+
+
+def _parameters(  # noqa: PLR0913
+    model: _Model,
+    x: np.ndarray,
+    se_x: np.ndarray,
+    profile: bool,
+    rank_ok: bool,
+    target: float,
+    t: float,
+) -> tuple[dict[str, FittedParameter], list[str]]:
+    """Each free parameter with its standard error and 95 % interval (profile likelihood up to
+    ``chi^2 = target`` where ``profile``, else ``x +- t se``), and the parameters whose profile
+    met a search bound."""
+    free = model.free
+    values = model.values(x)
+    deriv = np.where(model.log, np.abs(values), model.scale)  # |dp/dx|
+    params, bounded = {}, []
+    for i, p in enumerate(free):
+        method, ci = "jacobian", None
+        if profile:
+            prof = _profile_interval(model, x, i, target, se_x[i])
+            if prof is not None:
+                ci, method = prof, "profile likelihood"
+            else:
+                bounded.append(p)
+        if ci is None:
+            ci = (x[i] - t * se_x[i], x[i] + t * se_x[i])
+        with np.errstate(invalid="ignore"):
+            lo, hi = (model.values(np.where(np.arange(len(free)) == i, c, x))[i] for c in ci)
+        params[p] = FittedParameter(
+            p,
+            float(values[i]),
+            parameter_unit(p),
+            float(deriv[i] * se_x[i]),
+            (float(min(lo, hi)), float(max(lo, hi))),
+            method if rank_ok else "not identifiable",
+        )
+    return params, bounded
+
+
 def fit_device(
     device: Device, data: SpeedData, free: Sequence[str], *, profile: bool = True
 ) -> FitResult:
@@ -227,36 +331,11 @@ def fit_device(
         When the optimiser stops without converging (its message says why), or the best fit
         has no stable gait at a measured frequency.
     """
-    free = list(free)
-    if not free:
-        raise ParameterError("free", free, "at least one parameter path")
-    if len(set(free)) != len(free):
-        raise ParameterError("free", ",".join(free), "distinct parameter paths")
-    for p in free:
-        device.get(p)  # validates the path
+    free = _checked_free(device, data, free)
     n = data.frequency.size
-    if n <= len(free):
-        raise ParameterError(
-            "data", f"{n} points", f"more points than free parameters ({len(free)})"
-        )
     model = _Model(device, data, free)
     lo_box, hi_box = model.bounds()
-    sol = optimize.least_squares(
-        model.residuals,
-        model.x0(),
-        bounds=(lo_box, hi_box),
-        method="trf",
-        x_scale="jac",
-        xtol=1e-12,
-        ftol=1e-12,
-        gtol=1e-12,
-        max_nfev=MAX_EVALUATIONS * len(free),
-    )
-    if sol.status <= 0:
-        raise NumericalError(
-            f"the fit did not converge after {sol.nfev} evaluations: {sol.message} (least_squares "
-            f"status {sol.status}); try a start closer to the data or fewer free parameters"
-        )
+    sol = _least_squares(model, lo_box, hi_box, len(free))
     x = sol.x
     speeds, ok = model.speeds(x)
     if not np.all(ok):
@@ -273,49 +352,10 @@ def fit_device(
     jac = sol.jac
     # columns as derivatives with respect to the relative change dp/p of each parameter
     rel = jac * np.where(model.log, 1.0, x)[None, :]
-    _, sv, vt = np.linalg.svd(rel, full_matrices=False)
-    rank_ok = bool(sv[-1] > IDENTIFIABILITY_RTOL * sv[0]) if sv[0] > 0 else False
-    values = model.values(x)
-    deriv = np.where(model.log, np.abs(values), model.scale)  # |dp/dx|
-    combos: tuple[str, ...] = ()
-    free_dirs: tuple[str, ...] = ()
-    cov_x = np.full((len(free), len(free)), np.nan)
-    if rank_ok:
-        cov_x = s2 * np.linalg.inv(jac.T @ jac)
-        se_x = np.sqrt(np.diag(cov_x))
-        corr = cov_x / np.outer(se_x, se_x)
-    else:
-        se_x = np.full(len(free), np.inf)
-        corr = np.full((len(free), len(free)), np.nan)
-        # directions of relative change: right singular vectors with large singular values are
-        # determined by the data, the others leave the speeds unchanged
-        big = sv > IDENTIFIABILITY_RTOL * sv[0]
-        combos = tuple(_power_product(free, v) for v in vt[big])
-        free_dirs = tuple(_power_product(free, v) for v in vt[~big])
-    params = {}
+    rank_ok, cov_x, se_x, corr, combos, free_dirs = _identifiability(jac, rel, s2, free)
     t = stats.t.ppf(0.975, dof) if not weighted else stats.norm.ppf(0.975)
     target = chi2_scaled + (PROFILE_DELTA if weighted else t**2) * s2
-    bounded = []
-    for i, p in enumerate(free):
-        method, ci = "jacobian", None
-        if rank_ok and profile:
-            prof = _profile_interval(model, x, i, target, se_x[i])
-            if prof is not None:
-                ci, method = prof, "profile likelihood"
-            else:
-                bounded.append(p)
-        if ci is None:
-            ci = (x[i] - t * se_x[i], x[i] + t * se_x[i])
-        with np.errstate(invalid="ignore"):
-            lo, hi = (model.values(np.where(np.arange(len(free)) == i, c, x))[i] for c in ci)
-        params[p] = FittedParameter(
-            p,
-            float(values[i]),
-            parameter_unit(p),
-            float(deriv[i] * se_x[i]),
-            (float(min(lo, hi)), float(max(lo, hi))),
-            method if rank_ok else "not identifiable",
-        )
+    params, bounded = _parameters(model, x, se_x, rank_ok and profile, rank_ok, target, t)
     warnings = _warnings(
         model, x, (lo_box, hi_box), params, corr, rank_ok, combos, free_dirs, bounded,
         chi2=chi2, dof=dof, weighted=weighted, active=sol.active_mask,
