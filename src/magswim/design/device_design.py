@@ -247,6 +247,110 @@ def realise_negative_stiffness(k: float, link_length: float) -> PreloadedSpring:
     return PreloadedSpring.with_stiffness(k, k_tilde=4.0 * abs(k) / b**2, b=b)
 
 
+def _checked_inputs(device, vary, bounds, tolerances, robust: str):  # noqa: ANN001, ANN202
+    """``vary``, ``bounds`` and ``tolerances`` of :func:`design_device`, checked (paths, ranges,
+    the link count)."""
+    vary = list(vary)
+    if not vary:
+        raise ParameterError("vary", vary, "at least one parameter path (or frequency)")
+    if device.n_links > MAX_DESIGN_LINKS:
+        raise ParameterError(
+            f"{device.source}: links", device.n_links,
+            f"at most {MAX_DESIGN_LINKS} links to design (the work bound: each evaluation is a "
+            "periodic solve of the whole chain)",
+        )  # fmt: skip
+    if len(set(vary)) != len(vary):
+        raise ParameterError("vary", ",".join(vary), "distinct parameter paths")
+    if robust not in ("worst", "mean"):
+        raise ParameterError("robust", robust, "'worst' or 'mean'")
+    bounds = dict(bounds or {})
+    for p in [*bounds, *vary]:
+        if p != "frequency":
+            device.get(p)
+    for p in bounds:
+        if p not in vary:
+            raise ParameterError(f"bounds {p}", bounds[p], "a bound on a varied parameter")
+    tolerances = dict(tolerances or {})
+    for p, pct in tolerances.items():
+        if p != "frequency":
+            device.get(p)
+        if not (isinstance(pct, int | float) and 0 < pct < 100):
+            raise ParameterError(f"tolerance {p}", pct, "a percentage in (0, 100)")
+    return vary, bounds, tolerances
+
+
+def _frequency_range(device, vary: list[str], bounds: dict, max_frequency):  # noqa: ANN001, ANN202
+    """The device's frequency (10 Hz without one) and the frequency range searched, within
+    ``max_frequency``; ``bounds["frequency"]`` set to it when the frequency is varied."""
+    f_dev = device.field.frequency or 10.0
+    f_lo, f_hi = bounds.get("frequency", (f_dev / FREQUENCY_FACTOR, f_dev * FREQUENCY_FACTOR))
+    if max_frequency is not None:
+        if not (math.isfinite(max_frequency) and max_frequency > 0):
+            raise ParameterError("max_frequency", max_frequency, "> 0 [Hz]")
+        if (
+            "frequency" not in vary
+            and device.field.frequency is not None
+            and (device.field.frequency > max_frequency)
+        ):
+            raise ParameterError(
+                "max_frequency", max_frequency,
+                f">= the device's frequency ({device.field.frequency:g} Hz), or frequency among "
+                "the varied parameters",
+            )  # fmt: skip
+        f_hi = min(f_hi, max_frequency)
+        # the range searched (also for the device's own best frequency) ends below the limit:
+        # a limit under the default range's lower end takes the range below it
+        f_lo = min(f_lo, f_hi / 2)
+        if "frequency" in vary:
+            bounds["frequency"] = (f_lo, f_hi)
+    if "frequency" not in vary and device.field.frequency is None:
+        raise ParameterError(
+            "vary", ",".join(vary), "to include frequency when the device gives none"
+        )
+    return f_dev, f_lo, f_hi
+
+
+def _search(obj, space, start_vals: np.ndarray, device):  # noqa: ANN001, ANN202
+    """Nelder-Mead from the device as given and from the best node of a coarse grid in ``u``
+    (a budget of :data:`GENERIC_EVALUATIONS` for a generic chain): the best result."""
+    # starts: the device as given, and the best node of a coarse grid in u
+    n = len(space.vary)
+    generic = not _paper_swimmer(device)
+    if generic:  # a budget of GENERIC_EVALUATIONS, a quarter of it for the grid
+        side = max(2, min(3 if n <= 2 else 2, int(round((GENERIC_EVALUATIONS / 4) ** (1 / n)))))
+        levels = np.linspace(0.05, 0.95, side)
+    else:
+        levels = np.linspace(0.05, 0.95, 7 if n <= 2 else 4)
+    grid = np.array(list(itertools.product(levels, repeat=n)))
+    scores = np.array([obj(u) for u in grid])
+    starts = [space.u_of(start_vals), grid[int(np.argmin(scores))]]
+    best = None
+    for u0 in starts:
+        options = {"xatol": 1e-6, "fatol": 1e-16, "maxiter": 400 * n}
+        if generic:
+            options["maxfev"] = max((GENERIC_EVALUATIONS - obj.evaluations) // 2, n + 2)
+        res = optimize.minimize(
+            obj, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n, options=options
+        )
+        if best is None or res.fun < best.fun:
+            best = res
+    return best
+
+
+def _designed(device, values: dict):  # noqa: ANN001, ANN202
+    """The designed device (the file's values replaced, the frequency too when varied) and
+    the pre-loaded spring that realises a negative stiffness, if a varied one is negative."""
+    designed = device.with_values({k: v for k, v in values.items() if k != "frequency"})
+    if "frequency" in values:
+        designed = designed.with_values({"field.frequency": values["frequency"]})
+    spring = None
+    for i, joint in enumerate(designed.joints):
+        key = f"joint{i + 1}.stiffness"
+        if key in values and joint.stiffness is not None and joint.stiffness < 0:
+            spring = realise_negative_stiffness(joint.stiffness, designed.links[i].length)
+    return designed, spring
+
+
 def design_device(
     device: Device,
     vary: Sequence[str],
@@ -274,57 +378,8 @@ def design_device(
     robust
         ``"worst"`` (worst corner of the tolerance box) or ``"mean"``.
     """
-    vary = list(vary)
-    if not vary:
-        raise ParameterError("vary", vary, "at least one parameter path (or frequency)")
-    if device.n_links > MAX_DESIGN_LINKS:
-        raise ParameterError(
-            f"{device.source}: links", device.n_links,
-            f"at most {MAX_DESIGN_LINKS} links to design (the work bound: each evaluation is a "
-            "periodic solve of the whole chain)",
-        )  # fmt: skip
-    if len(set(vary)) != len(vary):
-        raise ParameterError("vary", ",".join(vary), "distinct parameter paths")
-    if robust not in ("worst", "mean"):
-        raise ParameterError("robust", robust, "'worst' or 'mean'")
-    bounds = dict(bounds or {})
-    for p in [*bounds, *vary]:
-        if p != "frequency":
-            device.get(p)
-    for p in bounds:
-        if p not in vary:
-            raise ParameterError(f"bounds {p}", bounds[p], "a bound on a varied parameter")
-    tolerances = dict(tolerances or {})
-    for p, pct in tolerances.items():
-        if p != "frequency":
-            device.get(p)
-        if not (isinstance(pct, int | float) and 0 < pct < 100):
-            raise ParameterError(f"tolerance {p}", pct, "a percentage in (0, 100)")
-    f_dev = device.field.frequency or 10.0
-    f_lo, f_hi = bounds.get("frequency", (f_dev / FREQUENCY_FACTOR, f_dev * FREQUENCY_FACTOR))
-    if max_frequency is not None:
-        if not (math.isfinite(max_frequency) and max_frequency > 0):
-            raise ParameterError("max_frequency", max_frequency, "> 0 [Hz]")
-        if (
-            "frequency" not in vary
-            and device.field.frequency is not None
-            and (device.field.frequency > max_frequency)
-        ):
-            raise ParameterError(
-                "max_frequency", max_frequency,
-                f">= the device's frequency ({device.field.frequency:g} Hz), or frequency among "
-                "the varied parameters",
-            )  # fmt: skip
-        f_hi = min(f_hi, max_frequency)
-        # the range searched (also for the device's own best frequency) ends below the limit:
-        # a limit under the default range's lower end takes the range below it
-        f_lo = min(f_lo, f_hi / 2)
-        if "frequency" in vary:
-            bounds["frequency"] = (f_lo, f_hi)
-    if "frequency" not in vary and device.field.frequency is None:
-        raise ParameterError(
-            "vary", ",".join(vary), "to include frequency when the device gives none"
-        )
+    vary, bounds, tolerances = _checked_inputs(device, vary, bounds, tolerances, robust)
+    f_dev, f_lo, f_hi = _frequency_range(device, vary, bounds, max_frequency)
     space = _Space(device, vary, bounds)
     start_vals = np.array([f_dev if p == "frequency" else device.get(p) for p in vary], dtype=float)
     inside = (start_vals >= space.lo) & (start_vals <= space.hi)
@@ -335,27 +390,7 @@ def design_device(
             f"bounds that contain the start value {start_vals[vary.index(p)]:g}",
         )  # fmt: skip
     obj = _Objective(device, space, tolerances, robust)
-    # starts: the device as given, and the best node of a coarse grid in u
-    n = len(vary)
-    generic = not _paper_swimmer(device)
-    if generic:  # a budget of GENERIC_EVALUATIONS, a quarter of it for the grid
-        side = max(2, min(3 if n <= 2 else 2, int(round((GENERIC_EVALUATIONS / 4) ** (1 / n)))))
-        levels = np.linspace(0.05, 0.95, side)
-    else:
-        levels = np.linspace(0.05, 0.95, 7 if n <= 2 else 4)
-    grid = np.array(list(itertools.product(levels, repeat=n)))
-    scores = np.array([obj(u) for u in grid])
-    starts = [space.u_of(start_vals), grid[int(np.argmin(scores))]]
-    best = None
-    for u0 in starts:
-        options = {"xatol": 1e-6, "fatol": 1e-16, "maxiter": 400 * n}
-        if generic:
-            options["maxfev"] = max((GENERIC_EVALUATIONS - obj.evaluations) // 2, n + 2)
-        res = optimize.minimize(
-            obj, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n, options=options
-        )
-        if best is None or res.fun < best.fun:
-            best = res
+    best = _search(obj, space, start_vals, device)
     u = np.clip(best.x, 0.0, 1.0)
     values = dict(zip(vary, map(float, space.values(u)), strict=True))
     V = obj.value(values)
@@ -376,14 +411,7 @@ def design_device(
         relative=True,
     )
     grad = dict(zip(names, map(float, g), strict=True))
-    designed = device.with_values({k: v for k, v in values.items() if k != "frequency"})
-    if "frequency" in values:
-        designed = designed.with_values({"field.frequency": values["frequency"]})
-    spring = None
-    for i, joint in enumerate(designed.joints):
-        key = f"joint{i + 1}.stiffness"
-        if key in values and joint.stiffness is not None and joint.stiffness < 0:
-            spring = realise_negative_stiffness(joint.stiffness, designed.links[i].length)
+    designed, spring = _designed(device, values)
     units = {p: ("Hz" if p == "frequency" else parameter_unit(p)) for p in vary}
     v_nom = v_nom_robust = None
     if tolerances:
