@@ -26,10 +26,11 @@ def test_point_matches_the_command_line(capsys) -> None:
     p = compute.point(compute.dimensionless_inputs(alpha=3.0, beta=0.2, eps=0.5, omega=1.7))
     ref = cli_json(["gait", "--alpha", "3", "--beta", "0.2", "--eps", "0.5", "--omega", "1.7"],
                    capsys)  # fmt: skip
-    # the same periodic solver through two code paths: agreement to rounding
+    # the same periodic solver through two code paths: agreement to rounding; the CLI prints
+    # solved values to 10 significant digits (docs/output.md), a relative error of at most 5e-10
     assert p.status == compute.STABLE and p.ok
-    assert p.X_norm == pytest.approx(ref["X_norm"], rel=1e-10)
-    assert p.V_norm == pytest.approx(ref["V_norm"], rel=1e-10)
+    assert p.X_norm == pytest.approx(ref["X_norm"], rel=6e-10)
+    assert p.V_norm == pytest.approx(ref["V_norm"], rel=6e-10)
 
 
 def test_point_at_small_eps_is_the_leading_order() -> None:
