@@ -183,3 +183,74 @@ def test_solvers_see_the_model_through_its_contract_only():
     assert not violations, "\n".join(violations)
     # the rule has teeth: the model package does hold concrete components the solvers avoid
     assert {"magswim.model.rft", "magswim.model.body", "magswim.model.two_link"} <= set(modules)
+
+
+#: The size rule: no module over ``MAX_MODULE_LINES`` lines, no function whose body (docstring
+#: excluded) is over ``MAX_FUNCTION_LINES`` lines unless a comment in it starting with
+#: ``# one piece:`` says why it must be one piece.
+MAX_MODULE_LINES = 500
+MAX_FUNCTION_LINES = 60
+WHY_ONE_PIECE = "# one piece:"
+
+#: Known exceptions, each in another helper's work in progress at the time the rule was added
+#: (issue 22): they are to be split there; an entry that no longer fails fails this test, so
+#: the list only shrinks.
+SIZE_ALLOWED = {
+    # the continuation package (issue 26) landed at the end of this session, after the rule was
+    # written: its driver module and the branch command are to be split by that work
+    "module magswim.continuation.branch",
+    "function magswim.continuation.branch._follow",
+    "function magswim.cli.commands.branch.run",
+}
+
+
+def _body_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+    body = node.body
+    first = body[0]
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant):
+        if len(body) == 1:
+            return 0
+        first = body[1]
+    return node.end_lineno - first.lineno + 1
+
+
+def _long_functions(node: ast.AST, lines: list[str], prefix: str) -> list[str]:
+    """Qualified names of the functions under ``node`` over the rule without a reason."""
+    found = []
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            qual = f"{prefix}{child.name}"
+            if not isinstance(child, ast.ClassDef):
+                source = "\n".join(lines[child.lineno - 1 : child.end_lineno])
+                if _body_lines(child) > MAX_FUNCTION_LINES and WHY_ONE_PIECE not in source:
+                    found.append(qual)
+            found += _long_functions(child, lines, qual + ".")
+    return found
+
+
+def size_violations(root: Path) -> set[str]:
+    """``"module <name>"`` and ``"function <module>.<qualified name>"`` over the size rule."""
+    out = set()
+    for path in sorted(root.rglob("*.py")):
+        text = path.read_text()
+        lines = text.splitlines()
+        name = module_name(path) if root == SRC else path.stem
+        if len(lines) > MAX_MODULE_LINES:
+            out.add(f"module {name}")
+        out.update(f"function {name}.{q}" for q in _long_functions(ast.parse(text), lines, ""))
+    return out
+
+
+def test_no_module_or_function_is_too_long():
+    found = size_violations(SRC)
+    assert not found - SIZE_ALLOWED, "\n".join(sorted(found - SIZE_ALLOWED))
+    assert not SIZE_ALLOWED - found, f"fixed, remove from SIZE_ALLOWED: {SIZE_ALLOWED - found}"
+
+
+def test_the_size_rule_sees_a_long_function_and_its_reason(tmp_path):
+    body = "\n".join(f"    x{i} = {i}" for i in range(MAX_FUNCTION_LINES + 1))
+    (tmp_path / "long.py").write_text(f'def f():\n    """Doc."""\n{body}\n')
+    (tmp_path / "ok.py").write_text(f"def g():\n    {WHY_ONE_PIECE} a reason\n{body}\n")
+    (tmp_path / "short.py").write_text("def h():\n" + "\n".join(body.splitlines()[:60]) + "\n")
+    (tmp_path / "big.py").write_text("x = 1\n" * (MAX_MODULE_LINES + 1))
+    assert size_violations(tmp_path) == {"function long.f", "module big"}
