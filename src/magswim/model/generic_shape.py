@@ -114,7 +114,7 @@ class GenericShapeDynamics:
         *,
         jacobian: bool = False,
         velocities: bool = True,
-        gains: bool = False,
+        gains: bool | str = False,
         field: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Rates:
         """:class:`~magswim.model.shape_contract.Rates` at phases ``s`` or in ``field``; the
@@ -134,7 +134,7 @@ class GenericShapeDynamics:
         if gains:
             g = self.lab_velocity_gain(a)
             gx = tuple(np.moveaxis(g[0], -1, 0))
-            gy = tuple(np.moveaxis(g[1], -1, 0))
+            gy = None if gains == "x" else tuple(np.moveaxis(g[1], -1, 0))
         return Rates(f, jac, xd if velocities else None, yd if velocities else None, gx, gy)
 
     def lab_velocity_gain(self, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

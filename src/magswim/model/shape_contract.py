@@ -45,8 +45,9 @@ class Rates(NamedTuple):
     xdot, ydot
         Lab velocities of link 1's centre (P, M), with ``velocities=True``.
     gain_x, gain_y
-        With ``gains=True`` (evaluators with ``gain_form``): ``xdot = sum_c gain_x[c] adot_c``,
-        one (P, M) array per shape coordinate ``c``.
+        With ``gains=True``: ``xdot = sum_c gain_x[c] adot_c`` (and ``ydot`` with ``gain_y``),
+        one (P, M) array per shape coordinate ``c``; ``gains="x"`` gives ``gain_x`` alone (what
+        the drift along ``x`` needs).
     """
 
     rates: np.ndarray
@@ -87,7 +88,7 @@ class ShapeDynamics(Protocol):
         *,
         jacobian: bool = False,
         velocities: bool = True,
-        gains: bool = False,
+        gains: bool | str = False,
         field: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Rates:
         """Shape rates at phases ``s`` (P, M) and states ``a`` (P, M, n) (``s`` may be ``None``

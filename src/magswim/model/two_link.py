@@ -118,7 +118,7 @@ class TwoLinkShapeDynamics:
         *,
         jacobian: bool = False,
         velocities: bool = True,
-        gains: bool = False,
+        gains: bool | str = False,
         field: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Rates:
         """Shape rates at phases ``s`` (P, M) and states ``a`` (P, M, 2), or in the field
@@ -161,7 +161,8 @@ class TwoLinkShapeDynamics:
         gx = gy = None
         if gains:  # the lab velocity is G(a) . adot (W rotated to the lab frame)
             gx = (sth * wyt - cth * wxt, sth * wyp - cth * wxp)
-            gy = (-(sth * wxt + cth * wyt), -(sth * wxp + cth * wyp))
+            if gains != "x":
+                gy = (-(sth * wxt + cth * wyt), -(sth * wxp + cth * wyp))
         if not jacobian:
             return Rates(f, None, xd, yd, gx, gy)
         d_tt, d_tp, d_pp = g.d_tt, g.d_tp, g.d_pp

@@ -42,7 +42,7 @@ def _drift(sub: ShapeDynamics, grid: Grid, a: np.ndarray, a_ref: np.ndarray, per
     """
     s = grid.s[None, :] if a.shape[0] == 1 else np.broadcast_to(grid.s, (a.shape[0], grid.m))
     if sub.gain_form:
-        r = sub.rates(s, a, jacobian=True, velocities=False, gains=True)
+        r = sub.rates(s, a, jacobian=True, velocities=False, gains="x" if grid.symmetric else True)
         jac, gain_x = r.jacobian, r.gain_x
         adot = sub.omega[:, None, None] * (grid.diff @ (a - a_ref[:, None, :]))
         if grid.symmetric:  # G(a_ref) = 0 and Y = 0: X alone, component by component
