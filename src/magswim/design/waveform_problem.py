@@ -84,20 +84,14 @@ def waveform_swimmer(alpha: object, beta: object, device: object) -> WaveformSwi
             )  # fmt: skip
         sw = dev.swimmer()
         joints = tuple(joint_law(j) for j in dev.joints)
-        length = float(np.mean(sw.lengths))
-        h_front = sw.magnetizations[-1]
-        if h_front == 0:
-            raise ParameterError("device", dev.name, "a magnetised front link (t_m needs h_N)")
-        t_m = float(
-            units.visco_magnetic_time(length=length, c_t=sw.c_t, b_x=dev.field.b_x, h2=abs(h_front))
-        )
+        scales = units.reference_scales(sw, dev.field)  # t_m with |h_N|: raises for h_N = 0
         try:
             g = dev.groups()
             a, b = float(g["alpha"]), float(g["beta"])
         except ParameterError:
             a = b = math.nan
         return WaveformSwimmer(
-            lambda f: ChainModel(sw, f, joints), dev.field.b_x, t_m, length, a, b
+            lambda f: ChainModel(sw, f, joints), dev.field.b_x, scales.t_m, scales.length, a, b
         )
     if alpha is None or beta is None:
         raise ParameterError("alpha, beta", (alpha, beta), "both given (or a device)")

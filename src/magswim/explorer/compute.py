@@ -34,6 +34,7 @@ from magswim import theory
 from magswim.errors import MagswimError, ParameterError, SolverStatus
 from magswim.gait.periodic import periodic_gait
 from magswim.model.chain import ChainModel
+from magswim.parameters import units
 from magswim.parameters.device import Device
 from magswim.solvers.periodic import periodic_orbit
 
@@ -71,8 +72,9 @@ class Inputs:
         The two-link device the groups come from (``None`` for a dimensionless point).
     frequency
         The field frequency [Hz] of a device point (``None`` for a dimensionless point).
-    t_m, length
-        Time unit ``t_m`` [s] and link length ``l`` [m] of a device point (1 otherwise).
+    scales
+        The device's :func:`~magswim.parameters.units.reference_scales` (``None`` for a
+        dimensionless point).
     """
 
     alpha: float
@@ -81,12 +83,21 @@ class Inputs:
     omega: float
     device: Device | None = None
     frequency: float | None = None
-    t_m: float = 1.0
-    length: float = 1.0
+    scales: units.ReferenceScales | None = None
 
     @property
     def physical(self) -> bool:
         return self.device is not None
+
+    @property
+    def t_m(self) -> float:
+        """Time unit ``t_m`` [s] of a device point (1 for a dimensionless point)."""
+        return 1.0 if self.scales is None else self.scales.t_m
+
+    @property
+    def length(self) -> float:
+        """Link length ``l`` [m] of a device point (1 for a dimensionless point)."""
+        return 1.0 if self.scales is None else self.scales.length
 
 
 def dimensionless_inputs(*, alpha: float, beta: float, eps: float, omega: float) -> Inputs:
@@ -132,8 +143,7 @@ def device_inputs(device: Device, frequency: float) -> Inputs:
         omega=g["omega"],
         device=device,
         frequency=f,
-        t_m=g["t_m"],
-        length=device.links[0].length,
+        scales=units.reference_scales(device.swimmer(), device.field),
     )
 
 
@@ -242,10 +252,7 @@ def point(inputs: Inputs) -> Point:
         vn = V / e**2 if e > 0 else math.nan
     extra = {}
     if inputs.physical:
-        L = inputs.device.total_length
-        X_m = X * inputs.length
-        V_ms = V * inputs.length / inputs.t_m
-        extra = dict(X_m=X_m, V_m_per_s=V_ms, V_body_lengths_per_s=V_ms / L)
+        extra = units.si_gait(X, V, inputs.scales)
     return Point(X, V, xn, vn, _status(a, b, st), st, msg, lead, orbit=orbit, **extra)
 
 
