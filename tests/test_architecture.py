@@ -195,13 +195,7 @@ WHY_ONE_PIECE = "# one piece:"
 #: Known exceptions, each in another helper's work in progress at the time the rule was added
 #: (issue 22): they are to be split there; an entry that no longer fails fails this test, so
 #: the list only shrinks.
-SIZE_ALLOWED = {
-    # the continuation package (issue 26) landed at the end of this session, after the rule was
-    # written: its driver module and the branch command are to be split by that work
-    "module magswim.continuation.branch",
-    "function magswim.continuation.branch._follow",
-    "function magswim.cli.commands.branch.run",
-}
+SIZE_ALLOWED: set[str] = set()
 
 
 def _body_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:

@@ -74,52 +74,17 @@ def _multipliers(mu: np.ndarray) -> list[list[float]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from magswim.continuation import gait_branch, gait_measures
-    from magswim.errors import ParameterError
+    from magswim.continuation import gait_branch
 
     name, lo, hi = _parse_vary(args.vary)
-    values = {"alpha": args.alpha, "beta": args.beta, "eps": args.eps, "omega": args.omega}
-    for key in ("eps", "omega"):
-        if values[key] is None and key != name:
-            raise ParameterError(f"--{key}", None, "given (or varied with --vary)")
-    if values[name] is None:
-        values[name] = lo
-    elif not lo <= values[name] <= hi:
-        raise ParameterError(f"--{name}", values[name], f"inside the --vary range [{lo}, {hi}]")
+    values = _start_values(args, name, lo, hi)
 
     def progress(line: str) -> None:
         if not args.quiet:
             print(f"magswim branch: {line}", file=sys.stderr, flush=True)
 
     br = gait_branch(**values, vary=name, span=(lo, hi), max_step=args.max_step, progress=progress)
-    fixed = {k: v for k, v in values.items()}
-    rows = []
-    for pt, bid in zip(br.points, br.branch_ids, strict=True):
-        m = gait_measures(br, pt, **fixed)
-        rows.append(
-            {
-                "value": pt.value,
-                "X_norm": m["X_norm"],
-                "V_norm": m["V_norm"],
-                "Y_norm": m["Y_norm"],
-                "stable": pt.stable,
-                "symmetric": pt.symmetric,
-                "multipliers": _multipliers(pt.multipliers),
-                "branch": bid,
-                "n_harmonics": pt.k,
-            }
-        )
-    bifs = [
-        {
-            "type": b.type,
-            "parameter": name,
-            "value": b.value,
-            "multipliers": _multipliers(b.multipliers),
-            "branch": b.branch,
-            "X_norm": gait_measures(br, b.point, **fixed)["X_norm"],
-        }
-        for b in br.bifurcations
-    ]
+    rows, bifs = _rows(br, values), _bifurcations(br, name, values)
     out = {
         "alpha": exact(args.alpha),
         "beta": exact(args.beta),
@@ -137,13 +102,76 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(NAME, out, digits=SOLVED_DIGITS)
         return 0
-    print(f"branch in {name} over [{lo:g}, {hi:g}]: {len(rows)} points, {br.newton_solves} solves")
+    _print_text(name, lo, hi, rows, bifs, br.newton_solves)
+    return 0
+
+
+def _start_values(args: argparse.Namespace, name: str, lo: float, hi: float) -> dict:
+    """``alpha, beta, eps, omega`` at the start: the varied one at its given value (inside the
+    range) or the range's lower end; ``eps`` and ``omega`` must be given unless varied."""
+    from magswim.errors import ParameterError
+
+    values = {"alpha": args.alpha, "beta": args.beta, "eps": args.eps, "omega": args.omega}
+    for key in ("eps", "omega"):
+        if values[key] is None and key != name:
+            raise ParameterError(f"--{key}", None, "given (or varied with --vary)")
+    if values[name] is None:
+        values[name] = lo
+    elif not lo <= values[name] <= hi:
+        raise ParameterError(f"--{name}", values[name], f"inside the --vary range [{lo}, {hi}]")
+    return values
+
+
+def _rows(br, fixed: dict) -> list[dict]:  # noqa: ANN001
+    """The ``points`` of the output: one row per branch point."""
+    from magswim.continuation import gait_measures
+
+    rows = []
+    for pt, bid in zip(br.points, br.branch_ids, strict=True):
+        m = gait_measures(br, pt, **fixed)
+        rows.append(
+            {
+                "value": pt.value,
+                "X_norm": m["X_norm"],
+                "V_norm": m["V_norm"],
+                "Y_norm": m["Y_norm"],
+                "stable": pt.stable,
+                "symmetric": pt.symmetric,
+                "multipliers": _multipliers(pt.multipliers),
+                "branch": bid,
+                "n_harmonics": pt.k,
+            }
+        )
+    return rows
+
+
+def _bifurcations(br, name: str, fixed: dict) -> list[dict]:  # noqa: ANN001
+    """The ``bifurcations`` of the output: one per located bifurcation."""
+    from magswim.continuation import gait_measures
+
+    return [
+        {
+            "type": b.type,
+            "parameter": name,
+            "value": b.value,
+            "multipliers": _multipliers(b.multipliers),
+            "branch": b.branch,
+            "X_norm": gait_measures(br, b.point, **fixed)["X_norm"],
+        }
+        for b in br.bifurcations
+    ]
+
+
+def _print_text(
+    name: str, lo: float, hi: float, rows: list[dict], bifs: list[dict], solves: int
+) -> None:
+    """The text output: the branch's size and one line per bifurcation."""
+    print(f"branch in {name} over [{lo:g}, {hi:g}]: {len(rows)} points, {solves} solves")
     for b in bifs:
         mods = ", ".join(f"{abs(complex(*m)):.6g}" for m in b["multipliers"])
         print(f"  {b['type']} at {name} = {b['value']:.10g} (|multipliers| {mods})")
     if not bifs:
         print("  no bifurcation in the range")
-    return 0
 
 
 def _segments(rows: list[dict]):  # noqa: ANN202
