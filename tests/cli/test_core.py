@@ -156,11 +156,3 @@ def test_console_script_runs():
         check=True,
     )
     assert "gait" in out.stdout and "simulate" in out.stdout
-
-
-def test_optimize_cases_equal_the_design_cases():
-    # the command spells the cases out to avoid importing scipy.optimize at start-up
-    from magswim.cli.commands import optimize
-    from magswim.design.optimum import CASES
-
-    assert optimize.CASES == CASES

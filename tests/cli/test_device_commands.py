@@ -1,4 +1,4 @@
-"""The device commands: ``magswim devices``, ``curve``, ``fit``, ``design``."""
+"""The device commands ``curve``, ``fit``, ``design`` together (``devices``: test_devices.py)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from magswim.cli.main import main
 from magswim.design.curve import device_curve
-from magswim.parameters.device import load_device, parse_device
+from magswim.parameters.device import load_device
 
 PREFIX = "magswim: error:"
 
@@ -18,18 +18,6 @@ def run(argv, capsys):
     code = main(argv)
     out = capsys.readouterr()
     return code, out.out, out.err
-
-
-def test_devices_lists_and_shows_presets(capsys):
-    code, out, _ = run(["devices", "--json"], capsys)
-    names = {d["name"] for d in json.loads(out)["devices"]}
-    assert code == 0 and {"example", "dreyfus2005", "pak2011"} <= names
-    code, out, _ = run(["devices", "--show", "example"], capsys)
-    assert code == 0 and parse_device(out).groups()["alpha"] == pytest.approx(6.0)
-    # --json with --show: one JSON object (the randomised run found the TOML printed instead)
-    code, js, _ = run(["devices", "--show", "example", "--json"], capsys)
-    doc = json.loads(js)
-    assert code == 0 and doc["name"] == "example" and doc["toml"] == out
 
 
 def test_curve_json_matches_library_and_writes_files(tmp_path, capsys):
@@ -105,7 +93,6 @@ BAD = [
     (["curve", "--device", "example", "--frequency", "5 m"], "Hz"),
     (["curve", "--device", "example", "--frequency", "1:10:1000000000"], "1 to"),
     (["curve", "--device", "example", "--frequency", "-3"], "frequency"),
-    (["devices", "--show", "nope"], "--show"),
     (["fit", "{data}", "--device", "example", "--free", "joint9.stiffness"], "--free"),
     (
         ["fit", "{data}", "--device", "example", "--free", "joint1.stifness"],
