@@ -7,7 +7,6 @@ import sys
 import numpy as np
 import pytest
 
-from magswim import ChainModel, march_gait
 from magswim.cli.main import build_parser, main
 
 
@@ -15,35 +14,6 @@ def run_cli(capsys, *argv):
     code = main(list(argv))
     out = capsys.readouterr()
     return code, out.out, out.err
-
-
-def test_gait_json_keys_and_values(capsys):
-    code, out, _ = run_cli(
-        capsys,
-        "gait",
-        "--alpha",
-        "5",
-        "--beta",
-        "0",
-        "--eps",
-        "0.3",
-        "--omega",
-        "2",
-        "--method",
-        "march",
-        "--json",
-    )
-    assert code == 0
-    res = json.loads(out)
-    for key in ("X_l", "V_l_per_t_m", "X_norm", "V_norm", "alpha", "beta", "eps", "omega"):
-        assert key in res
-    # a second route: the library call on the same dimensionless model; the JSON holds 10
-    # significant digits (docs/output.md), so agreement is to the rounding, <= 5e-10 relative
-    ref = march_gait(ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.3, omega=2.0))
-    assert res["X_l"] == pytest.approx(ref.X, rel=6e-10)
-    assert res["V_l_per_t_m"] == pytest.approx(2.0 * ref.X / (2 * np.pi), rel=6e-10)
-    assert res["X_norm"] == pytest.approx(res["X_l"] / 0.09, rel=1.2e-9)
-    assert res["eps"] == 0.3 and res["omega"] == 2.0  # the inputs as given
 
 
 def test_gait_physical_flags_match_dimensionless(capsys):

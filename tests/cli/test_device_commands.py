@@ -1,4 +1,4 @@
-"""The device commands ``curve``, ``fit``, ``design`` together (``devices``: test_devices.py)."""
+"""The device commands ``curve``, ``fit``, ``design`` together (one per module: test_<name>.py)."""
 
 from __future__ import annotations
 
@@ -18,21 +18,6 @@ def run(argv, capsys):
     code = main(argv)
     out = capsys.readouterr()
     return code, out.out, out.err
-
-
-def test_curve_json_matches_library_and_writes_files(tmp_path, capsys):
-    code, out, _ = run(
-        ["curve", "--device", "example", "--frequency", "1Hz:100Hz:7:log", "--json",
-         "--out", str(tmp_path / "c")], capsys)  # fmt: skip
-    assert code == 0
-    js = json.loads(out)
-    ref = device_curve(load_device("example"), np.geomspace(1, 100, 7))
-    # printed to 10 significant digits (docs/output.md): rounding <= 5e-10 relative
-    np.testing.assert_allclose(js["V_m_per_s"], ref.V_m_per_s, rtol=6e-10)
-    assert js["status"] == ["success"] * 7
-    assert (tmp_path / "c" / "curve.csv").exists() and (tmp_path / "c" / "curve.png").exists()
-    code, out, _ = run(["curve", "--device", "example", "--frequency", "14.6 Hz"], capsys)
-    assert code == 0 and "\u00b5m/s" in out and "body lengths/s" in out
 
 
 def _data(tmp_path, err=True):

@@ -1,0 +1,54 @@
+"""``magswim curve`` (:mod:`magswim.cli.commands.curve`): JSON, text, files and errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from magswim.cli.main import main
+from magswim.design.curve import device_curve
+from magswim.parameters.device import load_device
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_curve_json_matches_library_and_writes_files(tmp_path, capsys):
+    code, out, _ = run(
+        ["curve", "--device", "example", "--frequency", "1Hz:100Hz:7:log", "--json",
+         "--out", str(tmp_path / "c")], capsys)  # fmt: skip
+    assert code == 0
+    js = json.loads(out)
+    ref = device_curve(load_device("example"), np.geomspace(1, 100, 7))
+    # printed to 10 significant digits (docs/output.md): rounding <= 5e-10 relative
+    np.testing.assert_allclose(js["V_m_per_s"], ref.V_m_per_s, rtol=6e-10)
+    assert js["status"] == ["success"] * 7
+    assert (tmp_path / "c" / "curve.csv").exists() and (tmp_path / "c" / "curve.png").exists()
+    code, out, _ = run(["curve", "--device", "example", "--frequency", "14.6 Hz"], capsys)
+    assert code == 0 and "\u00b5m/s" in out and "body lengths/s" in out
+
+
+def test_a_list_keeps_the_given_frequencies_and_best_is_the_grid_maximum(capsys):
+    code, out, _ = run(["curve", "--device", "example", "--frequency", "5,10,20", "--json"], capsys)
+    js = json.loads(out)
+    assert code == 0 and js["frequency_Hz"] == [5.0, 10.0, 20.0] and js["files"] == []
+    # a second route: the library curve on the same grid; its best is the largest stable speed
+    ref = device_curve(load_device("example"), np.array([5.0, 10.0, 20.0]))
+    i = int(np.argmax(ref.V_m_per_s))
+    assert js["best_frequency_Hz"] == [5.0, 10.0, 20.0][i]
+    # printed to 10 significant digits (docs/output.md): rounding <= 5e-10 relative
+    np.testing.assert_allclose(js["best_V_m_per_s"], ref.V_m_per_s[i], rtol=6e-10)
+    X = np.asarray(js["V_m_per_s"]) / np.array([5.0, 10.0, 20.0])  # X = V/f per cycle
+    np.testing.assert_allclose(js["X_m"], X, rtol=2e-9)
+
+
+def test_out_that_is_a_file_is_exit_2_one_line(tmp_path, capsys):
+    f = tmp_path / "taken"
+    f.write_text("")
+    code, out, err = run(["curve", "--device", "example", "--out", str(f)], capsys)
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith("magswim: error:") and "--out" in err and "directory" in err

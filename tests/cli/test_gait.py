@@ -1,0 +1,79 @@
+"""``magswim gait`` (:mod:`magswim.cli.commands.gait`): JSON, text, its flags and errors."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import numpy as np
+import pytest
+
+from magswim import ChainModel, march_gait, periodic_gait
+from magswim.cli.main import main
+
+
+def run_cli(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_gait_json_keys_and_values(capsys):
+    code, out, _ = run_cli(
+        capsys,
+        "gait",
+        "--alpha",
+        "5",
+        "--beta",
+        "0",
+        "--eps",
+        "0.3",
+        "--omega",
+        "2",
+        "--method",
+        "march",
+        "--json",
+    )
+    assert code == 0
+    res = json.loads(out)
+    for key in ("X_l", "V_l_per_t_m", "X_norm", "V_norm", "alpha", "beta", "eps", "omega"):
+        assert key in res
+    # a second route: the library call on the same dimensionless model; the JSON holds 10
+    # significant digits (docs/output.md), so agreement is to the rounding, <= 5e-10 relative
+    ref = march_gait(ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.3, omega=2.0))
+    assert res["X_l"] == pytest.approx(ref.X, rel=6e-10)
+    assert res["V_l_per_t_m"] == pytest.approx(2.0 * ref.X / (2 * np.pi), rel=6e-10)
+    assert res["X_norm"] == pytest.approx(res["X_l"] / 0.09, rel=1.2e-9)
+    assert res["eps"] == 0.3 and res["omega"] == 2.0  # the inputs as given
+
+
+def test_text_default_method_is_periodic_and_prints_the_same_numbers(capsys):
+    argv = ["gait", "--alpha", "5", "--beta", "0", "--eps", "0.3", "--omega", "2"]
+    code, out, _ = run_cli(capsys, *argv)
+    lines = out.splitlines()
+    assert code == 0 and len(lines) == 3 and "[periodic:" in lines[0]
+    # a second route: the periodic solver on the same model; the text has 10 digits of X
+    ref = periodic_gait(ChainModel.dimensionless(alpha=5.0, beta=0.0, eps=0.3, omega=2.0))
+    x = float(re.match(r"X = (\S+) l", lines[1]).group(1))
+    assert x == pytest.approx(ref.X, rel=6e-10)
+    v = float(re.match(r"V = (\S+) l/t_m", lines[2]).group(1))
+    assert v == pytest.approx(2.0 * ref.X / (2 * np.pi), rel=6e-10)
+
+
+def test_zero_amplitude_has_no_normalised_values(capsys):
+    # X/(eps^2 l) is undefined at eps = 0: null in the JSON, n/a in the text (never a division)
+    argv = ["gait", "--alpha", "5", "--beta", "0", "--eps", "0", "--omega", "2"]
+    code, out, _ = run_cli(capsys, *argv, "--json")
+    res = json.loads(out)
+    assert code == 0 and res["X_norm"] is None and res["V_norm"] is None
+    assert res["X_l"] == pytest.approx(0.0, abs=1e-12)  # no field oscillation: no net motion
+    code, out, _ = run_cli(capsys, *argv)
+    assert code == 0 and "(X/(eps^2 l) = n/a)" in out and "(V/(eps^2 l/t_m) = n/a)" in out
+
+
+def test_unknown_method_is_exit_2_one_line(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["gait", "--method", "shooting"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.count("\n") == 1 and err.startswith("magswim: error:")
+    assert "--method" in err
