@@ -2,9 +2,10 @@
 
 The leading-order speed at the optimal frequency is ``V(omega_v)/(eps^2 l/t_m) = (1 - beta)
 D/T^2`` (:func:`magswim.theory.V_max_norm`, ``D = alpha + 16 beta + alpha beta``, ``-T = alpha + 5
-beta + 5``). :func:`leading_order_optimum` maximises it **numerically** with SciPy over the design
-parameters, independently of the closed forms of :mod:`magswim.theory.symbolic` (the tests compare
-the two):
+beta + 5``). :func:`leading_order_optimum` maximises it **numerically** over the design
+parameters (NumPy only; defined in :mod:`magswim.design.leading_optimum` with :class:`Optimum` and
+re-exported here), independently of the closed forms of :mod:`magswim.theory.symbolic` (the tests
+compare the two):
 
 * case I: ``beta = 0``, ``alpha > 0`` free;
 * case II: ``alpha = 0``, ``beta`` in ``(0, 1)`` free;
@@ -14,7 +15,8 @@ the two):
 :func:`exact_optimum` maximises the *exact* ``V/eps^2`` at a finite amplitude ``eps`` (the periodic
 orbit by harmonic balance, :func:`magswim.solvers.periodic_orbit`) over the same free parameters
 and the frequency, starting from the leading-order optimum computed here (never from the paper's
-printed answer).
+printed answer). ``scipy.optimize`` and the periodic solver are imported inside
+:func:`exact_optimum` only, so importing this module (and :mod:`magswim.design`) costs NumPy alone.
 
 Both return an :class:`Optimum`. Speeds are in units of ``eps^2 l/t_m``, displacements in
 ``eps^2 l``, frequencies in ``1/t_m``; ``eps = 0`` marks the leading order.
@@ -22,189 +24,21 @@ Both return an :class:`Optimum`. Speeds are in units of ``eps^2 l/t_m``, displac
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
 
 from magswim import _validation as check
 from magswim import theory
+from magswim.design.leading_optimum import (
+    CASES,
+    FREE_PARAMETERS,
+    Optimum,
+    _case,
+    design_point,
+    leading_order_optimum,
+)
 from magswim.errors import NumericalError, ParameterError
-from magswim.model.chain import ChainModel
-from magswim.solvers.periodic import periodic_orbit
-from magswim.solvers.periodic.sensitivity import orbit_sensitivity
-
-#: Optimisation tolerance on the design parameters (SciPy ``xatol``/``xtol``).
-DESIGN_XTOL = 1e-10
-
-#: The design cases and their free parameters (besides the frequency ``omega``).
-CASES = ("I", "II", "III")
-FREE_PARAMETERS = {"I": ("alpha",), "II": ("beta",), "III": ("alpha", "beta")}
-
-
-@dataclass(frozen=True)
-class Optimum:
-    """An optimal design: the parameters and the normalised speed and displacement there.
-
-    Attributes
-    ----------
-    case
-        ``"I"``, ``"II"`` or ``"III"``.
-    eps
-        Field amplitude ratio the optimum is for; ``0`` means the leading order (eq. 8).
-    alpha, beta
-        Optimal ``alpha = t_m/t_k`` and ``beta = h1/h2`` (dimensionless).
-    omega
-        Optimal frequency [1/t_m] (``omega_v`` of eq. 10 at leading order).
-    V_norm
-        ``V/(eps^2 l/t_m)`` there.
-    X_norm
-        ``X/(eps^2 l)`` there.
-    stable
-        Whether the design satisfies eq. (5) (and, for ``eps > 0``, its orbit is stable).
-    evaluations
-        Objective evaluations the optimiser used.
-    message
-        Optimiser outcome.
-    """
-
-    case: str
-    eps: float
-    alpha: float
-    beta: float
-    omega: float
-    V_norm: float
-    X_norm: float
-    stable: bool
-    evaluations: int
-    message: str
-
-    def as_dict(self) -> dict[str, object]:
-        """The fields as a plain dictionary."""
-        return asdict(self)
-
-
-def _case(case: object) -> str:
-    key = str(case).upper()
-    if key not in CASES:
-        raise ParameterError("case", case, "one of I, II, III")
-    return key
-
-
-# ---------------------------------------------------------------------- leading order
-def _leading(case: str, a: float, b: float, evaluations: int, message: str) -> Optimum:
-    w = float(theory.omega_v(alpha=a, beta=b))
-    return Optimum(
-        case=case,
-        eps=0.0,
-        alpha=float(a),
-        beta=float(b),
-        omega=w,
-        V_norm=float(theory.V_max_norm(alpha=a, beta=b)),
-        X_norm=float(theory.X_norm(omega=w, alpha=a, beta=b)),
-        stable=bool(theory.is_stable(alpha=a, beta=b)),
-        evaluations=int(evaluations),
-        message=message,
-    )
-
-
-def design_point(
-    *, alpha: float, beta: float, omega: float, case: str = "III", message: str = "given"
-) -> Optimum:
-    """A given design ``(alpha, beta, omega)`` with its leading-order ``V_norm`` and ``X_norm``
-    (eq. 8), as an :class:`Optimum` record with ``evaluations = 0``."""
-    a, b = check.finite("alpha", alpha), check.finite("beta", beta)
-    w = check.positive("omega", omega)
-    stable = bool(theory.is_stable(alpha=a, beta=b))
-    v = float(theory.V_norm(alpha=a, beta=b, omega=w, where_unstable=np.nan))
-    x = float(theory.X_norm(alpha=a, beta=b, omega=w, where_unstable=np.nan))
-    return Optimum(_case(case), 0.0, a, b, w, v, x, stable, 0, message)
-
-
-def _case_I() -> Optimum:  # noqa: N802
-    # V_max -> 0 as alpha -> 0+ and as alpha -> inf; log-parametrise alpha in (1e-6, 1e6)
-    res = optimize.minimize_scalar(
-        lambda s: -theory.V_max_norm(alpha=np.exp(s), beta=0.0),
-        bounds=(np.log(1e-6), np.log(1e6)),
-        method="bounded",
-        options={"xatol": DESIGN_XTOL},
-    )
-    if not res.success:  # pragma: no cover
-        raise NumericalError(f"case I optimisation failed: {res.message}")
-    return _leading("I", float(np.exp(res.x)), 0.0, res.nfev, str(res.message))
-
-
-def _case_II() -> Optimum:  # noqa: N802
-    res = optimize.minimize_scalar(
-        lambda b: -theory.V_max_norm(alpha=0.0, beta=b),
-        bounds=(1e-9, 1 - 1e-9),
-        method="bounded",
-        options={"xatol": DESIGN_XTOL},
-    )
-    if not res.success:  # pragma: no cover
-        raise NumericalError(f"case II optimisation failed: {res.message}")
-    return _leading("II", 0.0, float(res.x), res.nfev, str(res.message))
-
-
-def _stable(p: np.ndarray) -> bool:
-    return bool(theory.is_stable(alpha=p[0], beta=p[1]))
-
-
-def _case_III() -> Optimum:  # noqa: N802
-    """Maximise over the stable region with ``|beta| < 1`` from several starts (SLSQP).
-
-    The starts are generic points of the stable region, not the paper's answer.
-    """
-
-    def neg_v(p: np.ndarray) -> float:
-        return -float(theory.V_max_norm(alpha=p[0], beta=p[1], where_unstable=0.0))
-
-    margin = 1e-9
-    cons = [
-        {"type": "ineq", "fun": lambda p: theory.minus_trace(alpha=p[0], beta=p[1]) - margin},
-        {"type": "ineq", "fun": lambda p: theory.determinant(alpha=p[0], beta=p[1]) - margin},
-    ]
-    best = None
-    nfev = 0
-    for start in [(5.0, 0.0), (0.0, 0.3), (-2.0, 0.5), (10.0, 0.8), (1.0, -0.3)]:
-        res = optimize.minimize(
-            neg_v,
-            np.array(start),
-            method="SLSQP",
-            bounds=[(-50.0, 500.0), (-1 + margin, 1 - margin)],
-            constraints=cons,
-            options={"ftol": 1e-15, "maxiter": 500},
-        )
-        nfev += res.nfev
-        if res.success and _stable(res.x) and (best is None or res.fun < best.fun):
-            best = res
-    if best is None:  # pragma: no cover
-        raise NumericalError("case III optimisation failed from every start")
-    # polish the interior maximum with a Nelder-Mead pass (the optimum is interior, eq. 5 holds)
-    res = optimize.minimize(
-        neg_v, best.x, method="Nelder-Mead", options={"xatol": DESIGN_XTOL, "fatol": 1e-16}
-    )
-    nfev += res.nfev
-    x = res.x if (res.fun <= best.fun and _stable(res.x)) else best.x
-    return _leading("III", float(x[0]), float(x[1]), nfev, f"SLSQP + Nelder-Mead: {res.message}")
-
-
-def leading_order_optimum(case: str) -> Optimum:
-    """Maximise the leading-order ``V(omega_v)`` for design ``case`` ``"I"``, ``"II"``, ``"III"``.
-
-    Paper (text after eq. 10): I ``alpha = 5, omega_v = sqrt 5, V = 0.05``; II ``beta = 1/3,
-    omega_v = 4/sqrt 3, V = 0.08``; III ``alpha ~ -2.7, beta ~ 0.45, omega_v ~ 1.82,
-    V ~ 0.0873`` (``V`` in ``eps^2 l/t_m``).
-
-    Examples
-    --------
-    >>> from magswim import leading_order_optimum
-    >>> best = leading_order_optimum("I")
-    >>> round(best.alpha, 6), round(best.V_norm, 6)
-    (5.0, 0.05)
-    """
-    key = _case(case)
-    return {"I": _case_I, "II": _case_II, "III": _case_III}[key]()
 
 
 # ---------------------------------------------------------------------- exact (finite eps)
@@ -246,6 +80,11 @@ def exact_optimum(
         (:func:`~magswim.solvers.periodic.sensitivity.orbit_sensitivity`: one extra linear solve
         per evaluation); ``"nelder-mead"``: derivative-free simplex (the independent check).
     """
+    from scipy import optimize
+
+    from magswim.model.chain import ChainModel
+    from magswim.solvers.periodic import periodic_orbit
+
     case = _case(case)
     eps = check.in_range("eps", eps, 0.0, 1.0)
     if eps == 0:
@@ -293,6 +132,11 @@ def _maximise_with_gradient(case: str, model, x0: np.ndarray, eps: float):  # no
     """L-BFGS-B on ``-V/eps^2`` with its adjoint gradient in the packed variables (the free
     ``alpha``/``beta`` and ``log omega``). A point whose orbit is not a stable success gets a
     value above every admissible one and no gradient, so the line search steps back."""
+    from scipy import optimize
+
+    from magswim.solvers.periodic import periodic_orbit
+    from magswim.solvers.periodic.sensitivity import orbit_sensitivity
+
     names = [*FREE_PARAMETERS[case], "omega"]
     worst = {"value": 0.0}
 
