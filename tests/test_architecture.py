@@ -18,7 +18,7 @@ SRC = ROOT / "src" / "magswim"
 CONTRIBUTING = ROOT / "docs" / "CONTRIBUTING.md"
 
 # modules at the top of src/magswim usable from every layer (documented in CONTRIBUTING.md)
-BASE_MODULES = ("errors", "_validation", "_numerics")
+BASE_MODULES = ("errors", "_validation", "_numerics", "_process")
 # private implementation modules of the periodic solver: only solvers/periodic may import them
 PERIODIC = "magswim.solvers.periodic"
 

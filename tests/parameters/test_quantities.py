@@ -141,3 +141,33 @@ def test_gauss_only_in_a_field():
         q.to_si("10 G", "length", "length")
     with pytest.raises(ParameterError, match="wrong dimension"):
         q.to_si("10 Gs", "time", "length")
+
+
+def _run(code: str) -> list[str]:
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return out.stdout.split()
+
+
+def test_the_console_script_switch_imports_pint_without_dask_and_dask_still_works():
+    # the switch the console script sets: pint is imported with Dask hidden (its compat layer
+    # then skips `import dask.base`); the units still parse, and a later real Dask import works
+    code = (
+        "import sys; from magswim import _process; _process.PINT_WITHOUT_DASK = True; "
+        "from magswim.parameters import quantities as q; "
+        "si = q.to_si('10 um', 'l', 'length'); "
+        "print('dask' in sys.modules, sys.modules['pint'].compat.HAS_DASK, si); "
+        "import dask.array as da; print(int(da.ones(4, chunks=2).sum().compute()))"
+    )
+    assert _run(code) == ["False", "False", "1e-05", "4"]
+
+
+def test_the_library_keeps_pint_as_installed():
+    # without the switch (a library user), pint's Dask support is untouched
+    code = (
+        "import importlib.util; from magswim.parameters import quantities as q; q.registry(); "
+        "import pint; print(pint.compat.HAS_DASK == (importlib.util.find_spec('dask') is not None))"
+    )
+    assert _run(code) == ["True"]

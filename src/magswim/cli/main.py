@@ -226,6 +226,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     signal during the interpreter's shutdown still gives one line.
     """
     old = _set_handlers(_exit_at_once)
+    if argv is None:  # the process is ours: pint without its Dask hook (start-up, issue 27)
+        from magswim import _process
+
+        _process.PINT_WITHOUT_DASK = True
     try:
         return _main(sys.argv[1:] if argv is None else list(argv))
     finally:

@@ -71,10 +71,30 @@ def key_suffix(unit: str) -> str:
         raise ParameterError("unit", unit, f"one of {', '.join(map(repr, KEY_SUFFIXES))}") from None
 
 
+def _pint():  # noqa: ANN202
+    """The ``pint`` module, imported without Dask when :data:`magswim._process.PINT_WITHOUT_DASK`
+    is set and neither pint nor Dask is imported yet."""
+    import sys
+
+    from magswim import _process
+
+    if not _process.PINT_WITHOUT_DASK or "pint" in sys.modules or "dask" in sys.modules:
+        import pint
+
+        return pint
+    sys.modules["dask"] = None  # type: ignore[assignment]  # find_spec("dask") is then None
+    try:
+        import pint
+    finally:
+        if "dask" in sys.modules and sys.modules["dask"] is None:
+            del sys.modules["dask"]
+    return pint
+
+
 @functools.cache
 def registry() -> pint.UnitRegistry:
     """The package's single :class:`pint.UnitRegistry` (created on first use)."""
-    import pint
+    pint = _pint()
 
     try:  # pint caches its parsed definitions in the user's cache folder: 5x faster next time
         reg = pint.UnitRegistry(cache_folder=":auto:")
@@ -168,8 +188,7 @@ def quantity(value: object, name: str, kind: str) -> pint.Quantity:
         Naming ``name``, the value and the expected unit, when the value cannot be read or has
         the wrong dimension.
     """
-    import pint
-
+    pint = _pint()
     reg = registry()
     unit = SI_UNITS[kind]
     expected = f"a quantity in {unit or 'no unit (dimensionless)'}"
