@@ -60,18 +60,6 @@ def test_fit_warns_when_not_identifiable(tmp_path, capsys):
     assert code == 0 and "not separately identifiable" in out and "fluid.viscosity" in out
 
 
-def test_design_json(capsys):
-    code, out, _ = run(
-        ["design", "--device", "example", "--vary", "frequency", "--max-frequency", "50Hz",
-         "--json"], capsys)  # fmt: skip
-    assert code == 0
-    js = json.loads(out)
-    # varying only the frequency: the optimum is the device's own best frequency (gain 1)
-    assert js["gain"] == pytest.approx(1.0, abs=1e-6)
-    assert js["parameters"]["frequency"]["unit"] == "Hz"
-    assert js["V_m_per_s"] == pytest.approx(js["V_given_m_per_s"], rel=1e-6)
-
-
 BAD = [
     (["curve", "--device", "nope"], "device"),
     (["curve", "--device", "example", "--frequency", "5Hz:1Hz:3"], "increasing"),

@@ -81,11 +81,3 @@ def test_fitted_file_has_its_own_name_provenance_and_units(tmp_path, capsys):
     assert 'length = "10 um"' in out and "1e-05 m" not in out and 'b_y = "4 mT"' in out
     # noise-free data from the example's own stiffness: the fit recovers it
     assert fitted.joints[0].stiffness == pytest.approx(1.875e-17, rel=1e-5)
-
-
-def test_design_help_lists_the_valid_names(capsys):
-    with pytest.raises(SystemExit):
-        main(["design", "--help"])
-    out = " ".join(capsys.readouterr().out.split())
-    for name in ("frequency", "joint", "stiffness", "links.length", "field.b_x", "fluid.viscosity"):
-        assert name in out

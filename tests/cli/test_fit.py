@@ -1,4 +1,5 @@
-"""``magswim fit``: honest results and a robust data reader (issue 21, item 2)."""
+"""``magswim fit`` (:mod:`magswim.cli.commands.fit`): honest results and a robust data reader
+(issue 21, item 2)."""
 
 from __future__ import annotations
 

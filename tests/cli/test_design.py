@@ -1,0 +1,59 @@
+"""``magswim design`` (:mod:`magswim.cli.commands.design`): JSON, text, help and errors."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from magswim.cli.main import main
+
+FREQUENCY_ONLY = ["design", "--device", "example", "--vary", "frequency", "--max-frequency", "50Hz"]
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_design_json(capsys):
+    code, out, _ = run(
+        ["design", "--device", "example", "--vary", "frequency", "--max-frequency", "50Hz",
+         "--json"], capsys)  # fmt: skip
+    assert code == 0
+    js = json.loads(out)
+    # varying only the frequency: the optimum is the device's own best frequency (gain 1)
+    assert js["gain"] == pytest.approx(1.0, abs=1e-6)
+    assert js["parameters"]["frequency"]["unit"] == "Hz"
+    assert js["V_m_per_s"] == pytest.approx(js["V_given_m_per_s"], rel=1e-6)
+
+
+def test_design_help_lists_the_valid_names(capsys):
+    with pytest.raises(SystemExit):
+        main(["design", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    for name in ("frequency", "joint", "stiffness", "links.length", "field.b_x", "fluid.viscosity"):
+        assert name in out
+
+
+def test_text_reports_the_json_optimum(capsys):
+    code, js, _ = run([*FREQUENCY_ONLY, "--json"], capsys)
+    res = json.loads(js)
+    code2, out, _ = run(FREQUENCY_ONLY, capsys)
+    lines = out.splitlines()
+    assert code == code2 == 0 and lines[0].startswith("optimum of frequency (")
+    # the text's frequency (6 digits) is the JSON's optimum; varying only it, gain 1.000x
+    f = float(re.match(r"  frequency = (\S+) Hz", lines[1]).group(1))
+    assert f == pytest.approx(res["parameters"]["frequency"]["value_Hz"], rel=5e-6)
+    assert lines[2].endswith("gain 1.000x") and "body lengths/s" in lines[2]
+    assert "robust" not in out  # no --tolerance: no robust line
+
+
+def test_unknown_robust_objective_is_exit_2_one_line(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([*FREQUENCY_ONLY, "--robust", "best"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.count("\n") == 1 and err.startswith("magswim: error:")
+    assert "--robust" in err
