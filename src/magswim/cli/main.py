@@ -222,8 +222,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``magswim`` console script; returns the exit status.
 
     Called with ``argv`` (in-process, as the tests do) the signal handlers found are restored on
-    return; as the console script (``argv`` None) they stay until the process exits, so a
-    signal during the interpreter's shutdown still gives one line.
+    return; as the console script (``argv`` None) SIGINT and SIGTERM are ignored once the
+    command has finished: the interpreter's shutdown resets a Python handler to the default
+    action (CPython's ``_PySignal_Fini``), which would let a late signal kill the finished
+    process silently (exit -15), but it leaves an ignored signal ignored.
     """
     old = _set_handlers(_exit_at_once)
     if argv is None:  # the process is ours: pint without its Dask hook (start-up, issue 27)
@@ -236,7 +238,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if argv is not None:
             _restore(old)
         else:
-            _set_ours(_exit_at_once)
+            _set_ours(signal.SIG_IGN)
 
 
 def _main(argv: list[str]) -> int:
