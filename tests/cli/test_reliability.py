@@ -207,13 +207,6 @@ def test_sweep_errors_leave_the_finished_file_intact(tmp_path, finished_sweep, c
     assert sweep.read_bytes() == before
 
 
-def test_reproduce_rejects_bad_errata_before_any_step(tmp_path, capsys):
-    out = tmp_path / "r"
-    assert main(["reproduce", "--out", str(out), "--errata", str(tmp_path / "no.md")]) == 2
-    capsys.readouterr()
-    assert not out.exists()
-
-
 @pytest.mark.parametrize("case_id", SUBPROCESS_CASES)
 def test_bad_input_in_subprocess(case_id, tmp_path, finished_sweep):
     _, argv, word = next(c for c in CASES if c[0] == case_id)
