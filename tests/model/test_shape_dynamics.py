@@ -12,28 +12,13 @@ from magswim.model.shape_dynamics import (
     straight_state_eigenvalues,
 )
 from magswim.theory import linear_matrix
-
-
-def _random_params(rng: np.random.Generator, p: int) -> dict[str, np.ndarray]:
-    """``p`` random two-link parameter points (stable and unstable, positive and negative k)."""
-    return dict(
-        l1=rng.uniform(0.5, 2, p),
-        l2=rng.uniform(0.5, 2, p),
-        c_t=rng.uniform(0.5, 2, p),
-        c_n=rng.uniform(0.5, 3, p),
-        h1=rng.uniform(-1, 1, p),
-        h2=rng.uniform(0.2, 1, p),
-        k=rng.uniform(-0.3, 1, p),
-        b_x=rng.uniform(0.5, 2, p),
-        eps=rng.uniform(0, 1, p),
-        omega=rng.uniform(0.1, 10, p),
-    )
+from two_link_points import random_two_link
 
 
 def test_fast_two_link_matches_generic_core():
     rng = np.random.default_rng(1)
     p = 6
-    params = _random_params(rng, p)
+    params = random_two_link(rng, p)
     fast, generic = TwoLinkShapeDynamics(**params), GenericShapeDynamics(params=params)
     s = rng.uniform(0, 2 * np.pi, (p, 9))
     a = rng.uniform(-2, 2, (p, 9, 2))
@@ -86,7 +71,7 @@ def test_analytic_jacobian_matches_complex_step():
 
     rng = np.random.default_rng(2)
     p = 5
-    params = _random_params(rng, p)
+    params = random_two_link(rng, p)
     waveform = ChainModel.dimensionless(
         alpha=4.0, beta=0.3, field=FourierField(1.0, 1.3, by_sin=[0.3, 0.1], bx_cos=[0.0, 0.08])
     )
@@ -106,7 +91,7 @@ def test_analytic_jacobian_matches_complex_step():
 
 
 def _random_two_link(rng: np.random.Generator, p: int) -> TwoLinkShapeDynamics:
-    return TwoLinkShapeDynamics(**_random_params(rng, p))
+    return TwoLinkShapeDynamics(**random_two_link(rng, p))
 
 
 def test_complex_step_and_closed_form_schur_derivatives_agree(monkeypatch):
