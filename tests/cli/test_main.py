@@ -222,3 +222,33 @@ def test_the_full_parser_still_lists_every_command():
                          text=True, check=True).stdout  # fmt: skip
     for name in cli_main._command_names():
         assert name in out
+
+
+def test_a_signal_converted_into_another_exception_is_still_the_signal():
+    # a signal during a C extension's import reaches main() as "ImportError: initialization
+    # failed" (seen in a fresh-clone run): it must end as the interruption, not as an internal
+    # error; here the conversion is made by hand, the handler being the one a command runs under
+    import argparse
+
+    def command(_args):  # noqa: ANN001, ANN202
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)  # the handler raises before this ends
+        except KeyboardInterrupt:
+            raise ImportError("initialization failed") from None
+        return 0
+
+    old = cli_main._set_handlers(cli_main._raise)
+    try:
+        with pytest.raises(cli_main.Terminated) as info:
+            cli_main._run_command(argparse.Namespace(func=command))
+    finally:
+        cli_main._restore(old)
+    assert info.value.exit_code == 128 + signal.SIGTERM
+
+    # without a signal the command's own exception goes on to main()'s error handling
+    def failing(_args):  # noqa: ANN001, ANN202
+        raise ImportError("a missing optional dependency")
+
+    with pytest.raises(ImportError):
+        cli_main._run_command(argparse.Namespace(func=failing))

@@ -59,12 +59,28 @@ def _exit_at_once(signum: int, _frame: object) -> None:
         os._exit(128 + signum)
 
 
+#: The signal :func:`_raise` turned into :class:`Terminated` during this run, if any: the
+#: exception can reach :func:`_main` as another one (a signal during a C extension's import
+#: comes out as ``ImportError: initialization failed``), and it is still the interruption.
+_received: int | None = None
+
+
 def _raise(signum: int, _frame: object) -> None:
     """Handler while a command runs: an exception that :func:`main` turns into the exit line,
     after the command's own ``finally`` blocks (files closed, temporary files removed); a
     further signal is ignored from here on, so that it breaks no clean-up and prints nothing."""
+    global _received
     _set_handlers(signal.SIG_IGN)
+    _received = int(signum)
     raise Terminated(signum)
+
+
+def _interrupted(signum: int) -> int:
+    """The end of an interrupted run: one line on stderr, exit status ``128 + signum``."""
+    _set_handlers(signal.SIG_IGN)  # the process exits: a further signal changes nothing
+    _quiet_stdout()
+    os.write(2, _interrupted_line(signum))
+    return 128 + signum
 
 
 def _set_handlers(handler: object) -> dict[int, object]:
@@ -256,15 +272,9 @@ def _main(argv: list[str]) -> int:
         warnings.simplefilter("ignore")
         _set_handlers(_raise)
         try:
-            code = int(args.func(args) or 0)
-            sys.stdout.flush()  # a full disk or closed pipe fails here, inside the handler
-            return code
+            return _run_command(args)
         except KeyboardInterrupt as exc:
-            _set_handlers(signal.SIG_IGN)  # the process exits: a further signal changes nothing
-            code = int(getattr(exc, "exit_code", 128 + signal.SIGINT))
-            _quiet_stdout()
-            os.write(2, _interrupted_line(code - 128))
-            return code
+            return _interrupted(int(getattr(exc, "exit_code", 128 + signal.SIGINT)) - 128)
         except BrokenPipeError as exc:
             if _stdout_closed():
                 _quiet_stdout()
@@ -279,6 +289,21 @@ def _main(argv: list[str]) -> int:
             return 2
         finally:
             _set_ours(_exit_at_once)
+
+
+def _run_command(args: argparse.Namespace) -> int:
+    """The command's exit status, its output flushed (a full disk or closed pipe fails here,
+    inside the handlers); an exception that a signal became on its way out is the signal's."""
+    global _received
+    _received = None
+    try:
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return code
+    except Exception:
+        if _received is not None:  # e.g. ImportError: initialization failed, from a signal
+            raise Terminated(_received) from None
+        raise
 
 
 def _stdout_closed() -> bool:
