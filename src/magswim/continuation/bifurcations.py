@@ -24,6 +24,7 @@ from magswim.continuation.stepping import (
     BranchPoint,
     Family,
     _correct,
+    _corrected,
     _follow,
     _point,
     _resample,
@@ -121,18 +122,9 @@ def _locate(
         if not min(sa, sb) < sm < max(sa, sb):
             sm = 0.5 * (sa + sb)
         u_pred = ua + sm * t
-        un, its, resid, ok = _correct(
-            sys,
-            u_pred,
-            t,
-            tol=opts["tol"],
-            max_iter=opts["max_iter"],
-            work=opts["work"],
-            symmetric=a.symmetric and b.symmetric,
-        )
-        if not ok:
+        pm, _ = _corrected(sys, u_pred, t, opts, symmetric=a.symmetric and b.symmetric)
+        if pm is None:
             return None
-        pm = _point(sys, un, t, its, resid, opts["sym"])
         tests = _tests(pm)
         if name not in tests:
             return None

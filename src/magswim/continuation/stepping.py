@@ -351,26 +351,40 @@ def _point(sys: _System, u: np.ndarray, prev_t: np.ndarray, its: int, resid: flo
     return pt
 
 
+def _corrected(
+    sys: _System,
+    u: np.ndarray,
+    direction: np.ndarray,
+    opts: dict,
+    *,
+    symmetric: bool = False,
+    tangent: np.ndarray | None = None,
+) -> tuple[BranchPoint | None, int]:
+    """``u`` corrected along ``direction`` with a branch run's options (``opts``): the point
+    (oriented by ``tangent``, default ``direction``; None if the corrector fails) and the
+    corrector's iterations."""
+    un, its, resid, ok = _correct(
+        sys,
+        u,
+        direction,
+        tol=opts["tol"],
+        max_iter=opts["max_iter"],
+        work=opts["work"],
+        symmetric=symmetric,
+    )
+    if not ok:
+        return None, its
+    ref = direction if tangent is None else tangent
+    return _point(sys, un, ref, its, resid, opts["sym"]), its
+
+
 def _step_to(
     sys: _System, pt: BranchPoint, ds: float, opts: dict
 ) -> tuple[BranchPoint | None, int]:
     """One predictor-corrector step of arclength ``ds`` from ``pt`` (None if rejected)."""
     u = sys.pack(pt.nodes, pt.value)
     t = pt.tangent
-    u_pred = u + ds * t
-    un, its, resid, ok = _correct(
-        sys,
-        u_pred,
-        t,
-        tol=opts["tol"],
-        max_iter=opts["max_iter"],
-        work=opts["work"],
-        symmetric=pt.symmetric,
-    )
-    if not ok:
-        return None, its
-    new = _point(sys, un, t, its, resid, opts["sym"])
-    return new, its
+    return _corrected(sys, u + ds * t, t, opts, symmetric=pt.symmetric)
 
 
 def _follow(family: Family, first: BranchPoint, direction: float, **opts) -> list[BranchPoint]:
@@ -435,18 +449,8 @@ def _refine(family: Family, pt: BranchPoint, opts: dict) -> tuple[_System, Branc
     ref = sys.pack(_resample(old_a, k), old_p)
     ref /= np.linalg.norm(ref)
     u = sys.pack(_resample(pt.nodes, k), pt.value)
-    uu, its, resid, ok = _correct(
-        sys,
-        u,
-        ref,
-        tol=opts["tol"],
-        max_iter=opts["max_iter"],
-        work=opts["work"],
-        symmetric=pt.symmetric,
-    )
-    if not ok:
-        return None
-    return sys, _point(sys, uu, ref, its, resid, opts["sym"])
+    point, _ = _corrected(sys, u, ref, opts, symmetric=pt.symmetric)
+    return None if point is None else (sys, point)
 
 
 def _end_on_bound(
@@ -463,19 +467,9 @@ def _end_on_bound(
         pt.nodes + (new.nodes - pt.nodes) * (bound - pt.value) / (new.value - pt.value),
         bound,
     )
-    uu, its, resid, ok = _correct(
-        sys,
-        u,
-        e,
-        tol=opts["tol"],
-        max_iter=opts["max_iter"],
-        work=opts["work"],
-        symmetric=pt.symmetric,
-    )
-    if not ok:
-        return None
-    end = _point(sys, uu, pt.tangent, its, resid, opts["sym"])
-    end.value = bound
+    end, _ = _corrected(sys, u, e, opts, symmetric=pt.symmetric, tangent=pt.tangent)
+    if end is not None:
+        end.value = bound
     return end
 
 

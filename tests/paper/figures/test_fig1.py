@@ -1,7 +1,6 @@
 """Tests of the Fig. 1 reproduction: the example's parameters, the trajectory, the figure's
 content and layout (window extents after a draw, see ``figure_checks``)."""
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -27,12 +26,6 @@ from magswim.paper.figures.fig1 import (
 )
 from magswim.parameters.swimmer import dimensionless_groups
 from magswim.solvers.integrate import simulate
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 @pytest.fixture(scope="module")

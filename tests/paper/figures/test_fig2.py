@@ -7,7 +7,6 @@ Expected coordinates come from independent sources: the optima from magswim's op
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -23,12 +22,6 @@ from figure_checks import (
     texts,
 )
 from magswim.paper.figures import fig2
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 @pytest.fixture(scope="module")

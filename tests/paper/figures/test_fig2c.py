@@ -7,9 +7,6 @@ Expected coordinates come from independent sources: the optima from magswim's op
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
-import pytest
-
 from figure_checks import (
     drawn,
     legend_inside,
@@ -18,12 +15,6 @@ from figure_checks import (
 )
 from magswim import leading_order_optimum
 from magswim.paper.figures import fig2c
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_fig2c_content():

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 from figure_checks import (
     drawn,
@@ -19,12 +18,6 @@ from figure_checks import (
 )
 from magswim import leading_order_optimum, theory
 from magswim.paper.figures import fig3
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_fig3_marks_the_three_optima_and_keeps_the_legend_inside():

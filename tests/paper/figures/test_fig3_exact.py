@@ -7,9 +7,7 @@ Expected coordinates come from independent sources: the optima from magswim's op
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 from figure_checks import (
     drawn,
@@ -18,12 +16,6 @@ from figure_checks import (
     overlapping_boxes,
 )
 from magswim.paper.figures import fig3, fig3_exact
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_fig3_exact_content():

@@ -7,9 +7,7 @@ Expected coordinates come from independent sources: the optima from magswim's op
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 from figure_checks import (
     data_lines,
@@ -18,12 +16,6 @@ from figure_checks import (
     points_under,
 )
 from magswim.paper.figures import fig4
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
 
 
 def test_fig4_content():
